@@ -1,0 +1,33 @@
+# Test suite: one GoogleTest executable per module folder, plus CLI error-path tests.
+include(GoogleTest)
+set(PLIANT_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
+set(PLIANT_SOURCE_ROOT ${PROJECT_SOURCE_DIR})
+
+file(GLOB PLIANT_CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp)
+add_executable(pliant_core_tests ${PLIANT_CORE_TEST_SOURCES})
+target_link_libraries(pliant_core_tests PRIVATE pliant::core fcl GTest::gtest_main nlohmann_json::nlohmann_json yaml-cpp)
+target_compile_options(pliant_core_tests PRIVATE ${PLIANT_WARNINGS})
+target_compile_definitions(pliant_core_tests PRIVATE
+  PLIANT_TEST_DATA="${PLIANT_TEST_DATA}" PLIANT_SOURCE_ROOT="${PLIANT_SOURCE_ROOT}")
+gtest_discover_tests(pliant_core_tests DISCOVERY_TIMEOUT 60)
+
+file(GLOB PLIANT_PLANNER_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/planners/*.cpp)
+add_executable(pliant_planner_tests ${PLIANT_PLANNER_TEST_SOURCES})
+target_link_libraries(pliant_planner_tests PRIVATE pliant::planners pliant::sim_validator GTest::gtest_main)
+target_compile_options(pliant_planner_tests PRIVATE ${PLIANT_WARNINGS})
+target_compile_definitions(pliant_planner_tests PRIVATE
+  PLIANT_TEST_DATA="${PLIANT_TEST_DATA}" PLIANT_SOURCE_ROOT="${PLIANT_SOURCE_ROOT}")
+gtest_discover_tests(pliant_planner_tests DISCOVERY_TIMEOUT 60)
+
+# CLI behaviour: every bad input gives one error line and a non-zero exit (tests/cli/cases.cmake).
+include(${CMAKE_CURRENT_SOURCE_DIR}/cli/cases.cmake)
+
+if(PLIANT_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  foreach(bench bench_cost bench_sdf)
+    add_executable(${bench} bench/${bench}.cpp)
+    target_link_libraries(${bench} PRIVATE pliant::core fcl benchmark::benchmark)
+    target_compile_options(${bench} PRIVATE ${PLIANT_WARNINGS})
+    target_compile_definitions(${bench} PRIVATE PLIANT_SOURCE_ROOT="${PLIANT_SOURCE_ROOT}")
+  endforeach()
+endif()

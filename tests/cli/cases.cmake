@@ -1,0 +1,52 @@
+# cases.cmake — one ctest per bad input of `pliant` (brief: one clear error line, non-zero exit).
+set(_bad ${PLIANT_TEST_DATA}/scenarios)
+set(_work ${CMAKE_CURRENT_BINARY_DIR}/cli_work)
+file(MAKE_DIRECTORY ${_work})
+function(pliant_cli_error name regex)
+  cmake_parse_arguments(A "" "KEEP" "ARGS" ${ARGN})
+  string(REPLACE ";" "|" joined "${A_ARGS}")
+  add_test(NAME cli.${name}
+    COMMAND ${CMAKE_COMMAND} -DPLIANT=$<TARGET_FILE:pliant> "-DARGS=${joined}" "-DREGEX=${regex}"
+            -DKEEP=${A_KEEP} -DWORKDIR=${_work} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_error.cmake)
+endfunction()
+
+pliant_cli_error(missing_file "nope\\.yaml: file not found" ARGS inspect ${_bad}/nope.yaml)
+pliant_cli_error(directory "is a directory" ARGS inspect ${_bad})
+pliant_cli_error(empty_file "empty\\.yaml.*the file is empty" ARGS inspect ${_bad}/empty.yaml)
+pliant_cli_error(malformed_yaml "malformed_yaml\\.yaml:4:[0-9]+: malformed YAML" ARGS inspect ${_bad}/malformed_yaml.yaml)
+pliant_cli_error(unknown_key "unknown_key\\.yaml:7: grid\\.resolutoin: unknown key" ARGS inspect ${_bad}/unknown_key.yaml)
+pliant_cli_error(unknown_nested_key "environment\\[0\\]\\.colour: unknown key" ARGS inspect ${_bad}/unknown_nested_key.yaml)
+pliant_cli_error(nan_value "grid\\.resolution: NaN is not allowed" ARGS inspect ${_bad}/nan_value.yaml)
+pliant_cli_error(negative_value "environment\\[0\\]\\.size\\[1\\]: out of range .* got -0\\.1" ARGS inspect ${_bad}/negative_value.yaml)
+pliant_cli_error(deformability_range "deformability: out of range \\[0, 1\\], got 1\\.5" ARGS inspect ${_bad}/deformability_range.yaml)
+pliant_cli_error(nan_sensitivity "sensitivity: NaN is not allowed; write 'forbidden'" ARGS inspect ${_bad}/nan_sensitivity.yaml)
+pliant_cli_error(bad_quaternion "start\\.quaternion: quaternion must be unit length" ARGS inspect ${_bad}/bad_quaternion.yaml)
+pliant_cli_error(unknown_material "unknown material 'jelly'" ARGS inspect ${_bad}/unknown_material.yaml)
+pliant_cli_error(missing_key "robot\\.material: required key is missing" ARGS inspect ${_bad}/missing_key.yaml)
+pliant_cli_error(start_outside "start\\.position: \\[0\\.5, 0\\.04, 0\\.12\\] is outside the grid" ARGS inspect ${_bad}/start_outside.yaml)
+pliant_cli_error(robot_sticks_out "goal\\.position: robot at .* sticks out of the grid" ARGS inspect ${_bad}/robot_sticks_out.yaml)
+pliant_cli_error(goal_infeasible "goal: robot at .* is infeasible" ARGS inspect ${_bad}/goal_infeasible.yaml)
+pliant_cli_error(grid_too_large "grid: grid of 2000x2000x2000 .* more than max_memory_mb" ARGS inspect ${_bad}/grid_too_large.yaml)
+pliant_cli_error(mesh_missing "mesh file not found" ARGS inspect ${_bad}/mesh_missing.yaml)
+pliant_cli_error(mesh_unknown_format "mesh\\.xyz.*xyz" ARGS inspect ${_bad}/mesh_unknown_format.yaml)
+pliant_cli_error(mesh_no_faces "garbage\\.obj.*no faces" ARGS inspect ${_bad}/mesh_no_faces.yaml)
+pliant_cli_error(mesh_empty_file "empty\\.stl" ARGS inspect ${_bad}/mesh_empty_file.yaml)
+pliant_cli_error(shape_key_mismatch "environment\\[0\\]\\.radius: not used by shape 'box'" ARGS inspect ${_bad}/shape_key_mismatch.yaml)
+pliant_cli_error(bad_slice "--slice: w=3: expected AXIS=VALUE" ARGS inspect ${PROJECT_SOURCE_DIR}/configs/triple_wall.yaml --slice w=3)
+pliant_cli_error(slice_outside "--slice: z: 5\\.0+ is outside the grid" ARGS inspect ${PROJECT_SOURCE_DIR}/configs/triple_wall.yaml --slice z=5 --no-sdf)
+pliant_cli_error(unknown_planner "planner: nope: unknown planner \\(known: .*direct" ARGS plan ${PROJECT_SOURCE_DIR}/configs/triple_wall.yaml --planner nope)
+pliant_cli_error(unknown_param "direct: stepp: unknown parameter \\(known: step, max_waypoints\\)"
+  ARGS plan ${PROJECT_SOURCE_DIR}/configs/triple_wall.yaml --set stepp=1 -o ${_work}/keep.json KEEP ${_work}/keep.json)
+pliant_cli_error(param_range "direct: step: out of range" ARGS plan ${PROJECT_SOURCE_DIR}/configs/triple_wall.yaml --set step=-1)
+pliant_cli_error(param_nan "direct: step: must be finite" ARGS plan ${PROJECT_SOURCE_DIR}/configs/triple_wall.yaml --set step=nan)
+pliant_cli_error(bad_set_syntax "--set: step: expected key=value" ARGS plan ${PROJECT_SOURCE_DIR}/configs/triple_wall.yaml --set step)
+pliant_cli_error(unknown_subcommand "pliant: error: .*(see pliant --help)" ARGS frobnicate)
+pliant_cli_error(output_dir_missing "no/such/dir/t\\.json: output directory does not exist"
+  ARGS plan ${PROJECT_SOURCE_DIR}/configs/triple_wall.yaml -o ${_work}/no/such/dir/t.json)
+
+# Good paths: these must succeed.
+add_test(NAME cli.inspect_default COMMAND pliant inspect ${PROJECT_SOURCE_DIR}/configs/triple_wall.yaml
+         --slice z=0.12 --slice-out ${_work}/slice.png --json ${_work}/inspect.json)
+set_tests_properties(cli.inspect_default PROPERTIES PASS_REGULAR_EXPRESSION "grid +30 x 60 x 30 = 54000 voxels")
+add_test(NAME cli.planners COMMAND pliant planners)
+set_tests_properties(cli.planners PROPERTIES PASS_REGULAR_EXPRESSION "direct .*\n +step +double")

@@ -1,0 +1,4 @@
+grid: {size: [0.24, 0.48, 0.24], resolution: .nan}
+robot: {shape: box, size: [0.048, 0.048, 0.048], material: rigid}
+start: {position: [0.12, 0.04, 0.12]}
+goal: {position: [0.12, 0.44, 0.12]}

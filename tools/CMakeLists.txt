@@ -1,0 +1,7 @@
+# tools/ — the `pliant` command line (pliant::tools is the executable target `pliant`).
+add_executable(pliant pliant/main.cpp pliant/commands.cpp)
+add_executable(pliant::tools ALIAS pliant)
+target_compile_options(pliant PRIVATE ${PLIANT_WARNINGS})
+target_compile_definitions(pliant PRIVATE PLIANT_VERSION="${PROJECT_VERSION}")
+target_link_libraries(pliant PRIVATE pliant::core pliant::planners CLI11::CLI11 nlohmann_json::nlohmann_json)
+install(TARGETS pliant EXPORT pliantTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

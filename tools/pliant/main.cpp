@@ -1,0 +1,79 @@
+// main.cpp — the `pliant` command line: argument parsing and the one-line error policy.
+// Every failure prints exactly one line "pliant: error: ..." on stderr and exits non-zero.
+#include "commands.h"
+
+#include "pliant/core/error.h"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <iostream>
+#include <string>
+
+namespace {
+/// Error text as a single line (assimp and YAML messages may contain newlines).
+std::string one_line(std::string s) {
+  for (char& c : s)
+    if (c == '\n' || c == '\r') c = ' ';
+  while (!s.empty() && s.back() == ' ') s.pop_back();
+  return s;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace pliant::tools;
+  CLI::App app{"pliant — motion planning through and with deformable objects, no physical simulation"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("pliant ") + PLIANT_VERSION);
+
+  InspectOptions io;
+  auto* inspect = app.add_subcommand("inspect", "build a scenario and report grid, materials, robot, costs, timings");
+  inspect->add_option("scenario", io.scenario, "scenario YAML file")->required();
+  inspect->add_option("--slice", io.slice, "write a PNG of D / S / SDF for a grid slice, e.g. z=0.12 (metres)");
+  inspect->add_option("--slice-out", io.slice_out, "PNG path for --slice (default: <name>_slice_<axis>.png)");
+  inspect->add_option("--json", io.json_out, "also write the report as JSON to this file");
+  inspect->add_flag("--no-sdf", io.no_sdf, "skip building the signed distance field");
+
+  PlanOptions po;
+  unsigned long long seed = 0;
+  double time_limit = 0;
+  auto* plan = app.add_subcommand("plan", "plan from start to goal and write a trajectory");
+  plan->add_option("scenario", po.scenario, "scenario YAML file")->required();
+  plan->add_option("--planner", po.planner, "planner name (default: the scenario's planner.name)");
+  plan->add_option("--set", po.sets, "planner parameter key=value (repeatable)");
+  auto* seed_opt = plan->add_option("--seed", seed, "random seed (default: the scenario's planner.seed)");
+  auto* tl_opt = plan->add_option("--time-limit", time_limit, "seconds (default: the scenario's planner.time_limit)");
+  plan->add_option("-o,--output", po.output, "trajectory JSON file to write");
+
+  auto* planners = app.add_subcommand("planners", "list registered planners and their parameters");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "pliant: error: %s (see pliant --help)\n", one_line(e.what()).c_str());
+    return 2;
+  }
+  try {
+    if (*inspect) return run_inspect(io);
+    if (*plan) {
+      if (*seed_opt) po.seed = seed;
+      if (*tl_opt) po.time_limit = time_limit;
+      return run_plan(po);
+    }
+    if (*planners) return run_planners();
+  } catch (const pliant::core::Error& e) {
+    std::fprintf(stderr, "pliant: error: %s\n", one_line(e.what()).c_str());
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "pliant: error: out of memory (lower grid size or raise grid.max_memory_mb)\n");
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pliant: error: %s\n", one_line(e.what()).c_str());
+    return 1;
+  }
+  return 0;
+}
