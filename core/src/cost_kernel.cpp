@@ -17,13 +17,10 @@ double cost_kernel_scalar(const KernelArgs& a) {
       const float gx = ((m[0] * px + m[1] * py) + m[2] * pz) + m[3];
       const float gy = ((m[4] * px + m[5] * py) + m[6] * pz) + m[7];
       const float gz = ((m[8] * px + m[9] * py) + m[10] * pz) + m[11];
-      const float fx = std::floor(gx), fy = std::floor(gy), fz = std::floor(gz);
       float c = a.outside;
-      // compare in float first so huge or NaN coordinates never reach an int conversion
-      if (fx >= 0.0f && fy >= 0.0f && fz >= 0.0f && fx < float(a.nx) && fy < float(a.ny) && fz < float(a.nz)) {
-        const int ix = int(fx), iy = int(fy), iz = int(fz);
-        if (ix < a.nx && iy < a.ny && iz < a.nz) c = a.table[ix + a.nx * (iy + a.ny * iz)];
-      }
+      // inside ⇔ 0 <= g < n (NaN compares false); for g >= 0 truncation is floor
+      if (gx >= 0.0f && gy >= 0.0f && gz >= 0.0f && gx < float(a.nx) && gy < float(a.ny) && gz < float(a.nz))
+        c = a.table[int(gx) + a.nx * (int(gy) + a.ny * int(gz))];
       acc[k - i] += c;
       nan |= std::isnan(c);
     }

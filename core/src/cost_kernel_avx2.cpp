@@ -16,8 +16,9 @@ double cost_kernel_avx2(const KernelArgs& a) {
                m7 = _mm256_set1_ps(a.m[7]);
   const __m256 m8 = _mm256_set1_ps(a.m[8]), m9 = _mm256_set1_ps(a.m[9]), m10 = _mm256_set1_ps(a.m[10]),
                m11 = _mm256_set1_ps(a.m[11]);
-  const __m256i nx = _mm256_set1_epi32(a.nx), ny = _mm256_set1_epi32(a.ny), nz = _mm256_set1_epi32(a.nz);
+  const __m256i nx = _mm256_set1_epi32(a.nx), ny = _mm256_set1_epi32(a.ny);
   const __m256i minus1 = _mm256_set1_epi32(-1);
+  const __m256 nxf = _mm256_set1_ps(float(a.nx)), nyf = _mm256_set1_ps(float(a.ny)), nzf = _mm256_set1_ps(float(a.nz));
   const __m256 outside = _mm256_set1_ps(a.outside);
   const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
   __m256 acc = _mm256_setzero_ps();
@@ -44,14 +45,16 @@ double cost_kernel_avx2(const KernelArgs& a) {
         _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(m4, px), _mm256_mul_ps(m5, py)), _mm256_mul_ps(m6, pz)), m7);
     const __m256 gz = _mm256_add_ps(
         _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(m8, px), _mm256_mul_ps(m9, py)), _mm256_mul_ps(m10, pz)), m11);
-    const __m256i ix = _mm256_cvttps_epi32(_mm256_floor_ps(gx));
-    const __m256i iy = _mm256_cvttps_epi32(_mm256_floor_ps(gy));
-    const __m256i iz = _mm256_cvttps_epi32(_mm256_floor_ps(gz));
-    // inside ⇔ -1 < i < n on every axis (cvtt of huge/NaN values gives INT_MIN, i.e. outside)
-    __m256i in = _mm256_and_si256(_mm256_cmpgt_epi32(ix, minus1), _mm256_cmpgt_epi32(nx, ix));
-    in = _mm256_and_si256(in, _mm256_and_si256(_mm256_cmpgt_epi32(iy, minus1), _mm256_cmpgt_epi32(ny, iy)));
-    in = _mm256_and_si256(in, _mm256_and_si256(_mm256_cmpgt_epi32(iz, minus1), _mm256_cmpgt_epi32(nz, iz)));
-    in = _mm256_and_si256(in, valid);
+    // inside ⇔ 0 <= g < n on every axis, compared in float (NaN compares false); for g >= 0
+    // truncation equals floor, so the index needs no rounding step.
+    const __m256 zero = _mm256_setzero_ps();
+    __m256 inf = _mm256_and_ps(_mm256_cmp_ps(gx, zero, _CMP_GE_OQ), _mm256_cmp_ps(gx, nxf, _CMP_LT_OQ));
+    inf = _mm256_and_ps(inf, _mm256_and_ps(_mm256_cmp_ps(gy, zero, _CMP_GE_OQ), _mm256_cmp_ps(gy, nyf, _CMP_LT_OQ)));
+    inf = _mm256_and_ps(inf, _mm256_and_ps(_mm256_cmp_ps(gz, zero, _CMP_GE_OQ), _mm256_cmp_ps(gz, nzf, _CMP_LT_OQ)));
+    const __m256i in = _mm256_and_si256(_mm256_castps_si256(inf), valid);
+    const __m256i ix = _mm256_cvttps_epi32(gx);
+    const __m256i iy = _mm256_cvttps_epi32(gy);
+    const __m256i iz = _mm256_cvttps_epi32(gz);
     const __m256i idx =
         _mm256_add_epi32(ix, _mm256_mullo_epi32(nx, _mm256_add_epi32(iy, _mm256_mullo_epi32(ny, iz))));
     // lanes outside the grid take `outside`, padding lanes past n take 0

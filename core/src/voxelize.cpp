@@ -16,8 +16,8 @@
 // and exact zeros are resolved by a top-left rule. A voxel centre is inside for a ray when an odd
 // number of crossings lies before it. A ray with an odd total went through a hole and abstains.
 // A voxel is inside the solid when a strict majority of its voting rays (3 * rays_per_axis minus
-// the abstentions) say so; ties are settled by the generalized winding number. A small hole thus
-// spoils only the rays through it, and those do not even vote.
+// the abstentions) say so; ties are settled by the generalized winding number (within a work
+// budget). A small hole thus spoils only the rays through it, and those do not even vote.
 #include "pliant/core/voxelize.h"
 
 #include "pliant/core/error.h"
@@ -34,6 +34,7 @@ namespace {
 constexpr double kSlack = 1e-9;       // relative boundary slack of the analytic inside tests
 constexpr int kMaxRaysPerAxis = 64;   // 3 * 64 votes fit in a uint8
 constexpr double kPi = 3.14159265358979323846;
+constexpr double kWindingBudget = 1e7;  // max (undecided voxels x triangles) settled by winding number
 
 bool inside_local(const Shape& s, const Eigen::Vector3d& q) {
   switch (s.kind) {
@@ -256,22 +257,31 @@ void voxelize_mesh(const ShapeInstance& inst, const GridSpec& grid, const Voxeli
     }
   }
 
-  // Strict majority of the rays that voted; a tie (or no valid ray at all, which needs holes on
-  // every axis through this voxel) is settled by the winding number, invariant under the
-  // world -> grid similarity transform, so it is evaluated on the grid-space vertices.
+  // Strict majority of the rays that voted. A tie (or no valid ray at all, which needs holes on
+  // every axis through the voxel) is settled by the winding number, which is invariant under the
+  // world -> grid similarity transform and so is evaluated on the grid-space vertices. That costs
+  // O(triangles) per voxel; for badly open meshes (a lone sheet leaves nearly every voxel
+  // undecided) the work is capped and undecided voxels then stay outside.
   const int total = 3 * rays;
+  std::vector<std::size_t> undecided;
   for (int k = 0; k < n.z(); ++k)
     for (int j = 0; j < n.y(); ++j)
       for (int i = 0; i < n.x(); ++i) {
         const std::size_t local = std::size_t(i) * stride[0] + std::size_t(j) * stride[1] + std::size_t(k) * stride[2];
         const int valid = total - int(broken[local]);
         const int in = 2 * int(votes[local]);
-        const Eigen::Vector3i ijk = range.lo + Eigen::Vector3i(i, j, k);
-        bool inside = in > valid;
-        if (in == valid)
-          inside = std::abs(winding_number(g, mesh.faces, ijk.cast<double>() + Eigen::Vector3d::Constant(0.5))) >= 0.5;
-        if (inside) mask[grid.linear(ijk)] = 1;
+        if (in > valid)
+          mask[grid.linear(range.lo + Eigen::Vector3i(i, j, k))] = 1;
+        else if (in == valid)
+          undecided.push_back(local);
       }
+  if (double(undecided.size()) * double(mesh.faces.size()) > kWindingBudget) return;
+  for (const std::size_t local : undecided) {
+    const Eigen::Vector3i ijk = range.lo + Eigen::Vector3i(int(local % stride[1]), int((local / stride[1]) % std::size_t(n.y())),
+                                                           int(local / stride[2]));
+    if (std::abs(winding_number(g, mesh.faces, ijk.cast<double>() + Eigen::Vector3d::Constant(0.5))) >= 0.5)
+      mask[grid.linear(ijk)] = 1;
+  }
 }
 
 }  // namespace

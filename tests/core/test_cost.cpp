@@ -183,24 +183,36 @@ TEST(CostField, KernelsMatchReferenceOnRandomPoses) {
       pose.linear() = Eigen::Quaterniond(Eigen::Vector4d::Random().normalized()).toRotationMatrix();
       pose.translation() = Eigen::Vector3d(0.02 + 0.2 * u(rng), 0.02 + 0.44 * u(rng), 0.02 + 0.2 * u(rng));
       const double a = fast.evaluate(pose), b = slow.evaluate(pose);
-      if (std::isnan(a) || std::isnan(b)) EXPECT_TRUE(std::isnan(a) && std::isnan(b));
-      else EXPECT_EQ(a, b);
-      bool near_boundary = false;
+      if (std::isnan(a) || std::isnan(b)) {
+        EXPECT_TRUE(std::isnan(a) && std::isnan(b));
+      } else {
+        EXPECT_EQ(a, b);
+      }
+      // float (kernel) and double (reference) may put a point that lies within float rounding of a
+      // voxel face into different voxels; such points may differ by at most the largest per-point cost
+      int near_boundary = 0;
       for (const auto& p : pts) {
         const Eigen::Vector3d gc = spec.world_to_grid(pose * p);
-        for (int k = 0; k < 3; ++k) near_boundary |= std::abs(gc[k] - std::round(gc[k])) < 1e-3;
+        bool near = false;
+        for (int k = 0; k < 3; ++k) near |= std::abs(gc[k] - std::round(gc[k])) < 2e-5;
+        near_boundary += near;
       }
-      if (near_boundary) continue;
-      ++compared;
       const double r = fast.evaluate_reference(pose);
-      if (std::isnan(r)) {
-        EXPECT_TRUE(std::isnan(a));
-      } else {
-        ++feasible;
-        EXPECT_NEAR(a, r, 1e-5 * std::max(1.0, std::abs(r)));
+      if (near_boundary == 0) {
+        ++compared;
+        if (std::isnan(r)) {
+          EXPECT_TRUE(std::isnan(a));
+        } else {
+          ++feasible;
+          EXPECT_NEAR(a, r, 1e-5 * std::max(1.0, std::abs(r)));
+        }
+      } else if (!std::isnan(r) && !std::isnan(a)) {
+        EXPECT_LE(std::abs(a - r), 10.0 * near_boundary + 1e-5 * std::abs(r));
       }
     }
     EXPECT_GT(compared, 300);
-    if (robot_d > 0) EXPECT_GT(feasible, 0);
+    if (robot_d > 0) {
+      EXPECT_GT(feasible, 0);
+    }
   }
 }

@@ -385,7 +385,8 @@ TEST(SdfInterpolation, ReproducesSamplesAndIsLinearBetweenThem) {
 
 TEST(SdfGradient, RadialUnitInTheBulkOfASphere) {
   const double res = 0.005;
-  const ShapeInstance ball{Shape::sphere(0.06), make_pose(0.0, {0, 0, 1}, {0.011, -0.007, 0.003})};
+  const double radius = 0.06;
+  const ShapeInstance ball{Shape::sphere(radius), make_pose(0.0, {0, 0, 1}, {0.011, -0.007, 0.003})};
   const GridSpec spec = cube_grid(48, res, Eigen::Vector3d::Zero());
   const auto occ = occupancy_of(spec, [&](const Eigen::Vector3d& p) { return analytic_sd(ball, p) < 0.0; });
   SdfConfig whole;
@@ -396,30 +397,41 @@ TEST(SdfGradient, RadialUnitInTheBulkOfASphere) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   const Eigen::Vector3d c = ball.pose.translation();
-  int checked = 0;
-  while (checked < 300) {
-    const Eigen::Vector3d p = c + 0.1 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+  int checked = 0, near_surface = 0, deep = 0;
+  while (checked < 600) {
+    const Eigen::Vector3d p = c + 0.11 * Eigen::Vector3d(u(rng), u(rng), u(rng));
     const double r = (p - c).norm();
     const Eigen::Vector3d rel = spec.world_to_grid(p);
     if (r < 4 * res || (rel.array() < 2.0).any() || (rel.array() > 46.0).any()) continue;
     ++checked;
     const Eigen::Vector3d radial = (p - c) / r;
     const Eigen::Vector3d g = exact.gradient(p);
-    EXPECT_NEAR(g.norm(), 1.0, 0.03) << p.transpose();
-    EXPECT_GT(g.normalized().dot(radial), std::cos(3.0 * kPi / 180.0)) << p.transpose();
-    // Central differences of distance() with the documented step, and a fine one-sided check.
+    EXPECT_NEAR(g.norm(), 1.0, 0.02) << p.transpose();
+    EXPECT_GT(g.normalized().dot(radial), std::cos(0.5 * kPi / 180.0)) << p.transpose();
     const double h = 0.5 * res;
     for (int a = 0; a < 3; ++a) {
       const Eigen::Vector3d e = Eigen::Vector3d::Unit(a);
+      // Exactly the documented central difference of distance() ...
       EXPECT_NEAR(g[a], (exact.distance(p + h * e) - exact.distance(p - h * e)) / (2 * h), 1e-9);
+      // ... and close to its local slope (the interpolant is piecewise trilinear: O(res / r) apart).
       const double fine = (exact.distance(p + 1e-4 * res * e) - exact.distance(p - 1e-4 * res * e)) / (2e-4 * res);
-      EXPECT_NEAR(g[a], fine, 0.05);
+      EXPECT_NEAR(g[a], fine, 0.15);
     }
-    // The default field (EDT in the bulk) still points the right way.
+    // Default field: exact near the surface, EDT-quantized (a few degrees to ~15) in the bulk.
+    const double depth = std::abs(r - radius) / res;
     const Eigen::Vector3d gb = banded.gradient(p);
-    EXPECT_NEAR(gb.norm(), 1.0, 0.2) << p.transpose();
-    EXPECT_GT(gb.normalized().dot(radial), std::cos(15.0 * kPi / 180.0)) << p.transpose();
+    if (depth < 1.0) {
+      ++near_surface;
+      EXPECT_NEAR(gb.norm(), 1.0, 0.15) << p.transpose();
+      EXPECT_GT(gb.normalized().dot(radial), std::cos(1.0 * kPi / 180.0)) << p.transpose();
+    } else if (depth > 6.0) {
+      ++deep;
+      EXPECT_NEAR(gb.norm(), 1.0, 0.1) << p.transpose();
+      EXPECT_GT(gb.normalized().dot(radial), std::cos(15.0 * kPi / 180.0)) << p.transpose();
+    }
   }
+  EXPECT_GT(near_surface, 20);
+  EXPECT_GT(deep, 100);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -313,6 +313,55 @@ TEST(VoxelizeMesh, HoleySphereVoxelizesLikeTheClosedOne) {
   }
 }
 
+TEST(VoxelizeMesh, SphereWithOpenPolarCapStillFills) {
+  // Remove the whole north fan (21 triangles, a 16 mm wide opening): every z ray through it is
+  // broken, the x and y rays still decide.
+  const GridSpec g = make_grid(-0.08, 0.004, 40);
+  const auto closed = uv_sphere(0.05, 21, 20);
+  auto open = std::make_shared<TriangleMesh>(*closed);
+  open->faces.erase(open->faces.begin(), open->faces.begin() + 21);
+  const Eigen::Isometry3d pose = make_pose(Eigen::Vector3d(0.0021, 0.0013, -0.0017), 0.2, Eigen::Vector3d(1, 0, 1));
+  const Mask mc = voxelize_solid(ShapeInstance{Shape::from_mesh(closed), pose}, g);
+  const Mask mo = voxelize_solid(ShapeInstance{Shape::from_mesh(open), pose}, g);
+  EXPECT_LE(differences(mo, mc), 3u) << count(mc);
+  EXPECT_GT(count(mc), 7500u);
+}
+
+TEST(VoxelizeMesh, OpenSheetFinishesQuickly) {
+  // A lone wavy sheet has no inside: most rays are broken and many voxels undecided. The voxelizer
+  // must not fall into O(voxels x triangles) winding-number work.
+  auto sheet = std::make_shared<TriangleMesh>();
+  const int nx = 101, ny = 51;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const double x = -0.38 + 0.76 * i / (nx - 1), y = -0.38 + 0.76 * j / (ny - 1);
+      sheet->vertices.emplace_back(x, y, 0.1 * std::sin(20 * x) * std::cos(15 * y));
+    }
+  for (int j = 0; j + 1 < ny; ++j)
+    for (int i = 0; i + 1 < nx; ++i) {
+      const int a = i + nx * j, b = a + 1, c = a + nx + 1, d = a + nx;
+      sheet->faces.emplace_back(a, b, c);
+      sheet->faces.emplace_back(a, c, d);
+    }
+  ASSERT_EQ(sheet->faces.size(), 10000u);
+  const GridSpec g = make_grid(-0.4, 0.008, 100);
+  const auto t0 = std::chrono::steady_clock::now();
+  const Mask m = voxelize_solid(ShapeInstance{Shape::from_mesh(sheet), Eigen::Isometry3d::Identity()}, g);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_EQ(m.size(), g.size());
+  // Whatever parity makes of the sheet's folds, nothing is filled outside the sheet's bounds.
+  for (std::size_t i = 0; i < m.size(); ++i) {
+    if (m[i]) {
+      ASSERT_LE(std::abs(g.index_to_world(g.unlinear(i)).z()), 0.1);
+    }
+  }
+#ifdef NDEBUG
+  EXPECT_LT(seconds, 2.0);
+#else
+  EXPECT_LT(seconds, 20.0);
+#endif
+}
+
 TEST(VoxelizeMesh, MeshPartlyOutsideTheGridIsClipped) {
   const GridSpec g = make_grid(0.0, 0.004, 30);
   const auto mesh = cube_mesh(0.08);
