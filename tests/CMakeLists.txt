@@ -31,3 +31,9 @@ if(PLIANT_BUILD_BENCHMARKS)
     target_compile_definitions(${bench} PRIVATE PLIANT_SOURCE_ROOT="${PLIANT_SOURCE_ROOT}")
   endforeach()
 endif()
+
+# find_package(pliant) from an installed tree (builds a small downstream project).
+add_test(NAME install.find_package
+  COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer_work -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+set_tests_properties(install.find_package PROPERTIES TIMEOUT 300)
