@@ -24,7 +24,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/cli/cases.cmake)
 
 if(PLIANT_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
-  foreach(bench bench_cost bench_sdf)
+  foreach(bench bench_cost bench_sdf bench_voxelize)
     add_executable(${bench} bench/${bench}.cpp)
     target_link_libraries(${bench} PRIVATE pliant::core fcl benchmark::benchmark)
     target_compile_options(${bench} PRIVATE ${PLIANT_WARNINGS})

@@ -5,6 +5,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -188,7 +189,7 @@ ShapeSpec parse_shape(const Field& parent, const std::string& base_dir, const st
 
 }  // namespace
 
-ScenarioConfig parse_scenario(const std::string& text, const std::string& path) {
+ScenarioConfig parse_scenario(const std::string& text, const std::string& path, const std::string& variant) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -202,7 +203,7 @@ ScenarioConfig parse_scenario(const std::string& text, const std::string& path) 
   Field top{root, path, ""};
   if (!root.IsDefined() || root.IsNull()) top.fail("the file is empty");
   top.expect_map({"name", "description", "grid", "materials", "environment", "robot", "start", "goal", "planner",
-                  "validation", "calibration", "sdf"});
+                  "validation", "calibration", "sdf", "variants"});
   c.name = top.has("name") ? top.child("name").string() : fs::path(path).stem().string();
   if (top.has("description")) c.description = top.child("description").string();
 
@@ -246,6 +247,46 @@ ScenarioConfig parse_scenario(const std::string& text, const std::string& path) 
       if (name == "rigid") m.child(name).fail("'rigid' is built in and cannot be redefined");
       c.materials[name] = parse_material_body(m.child(name));
     }
+  }
+
+  // variants: named material overrides, applied before objects and robot resolve their materials
+  std::optional<Material> robot_override, core_override;
+  if (top.has("variants")) {
+    Field vs = top.child("variants");
+    if (!vs.node.IsMap()) vs.fail("expected a mapping of variant name: {robot, core, materials}");
+    for (const auto& kv : vs.node) {
+      const std::string name = kv.first.as<std::string>();
+      c.variants.push_back(name);
+      Field v = vs.child(name);
+      v.expect_map({"robot", "core", "materials"});
+      std::map<std::string, Material> overrides;
+      if (v.has("materials")) {
+        Field m = v.child("materials");
+        if (!m.node.IsMap()) m.fail("expected a mapping of material name: material");
+        for (const auto& mk : m.node) {
+          const std::string mname = mk.first.as<std::string>();
+          if (!c.materials.count(mname)) m.child(mname).fail("overrides material '" + mname + "', which is not defined");
+          overrides[mname] = parse_material_ref(m.child(mname), c.materials);
+        }
+      }
+      std::optional<Material> r, k;
+      if (v.has("robot")) r = parse_material_ref(v.child("robot"), c.materials);
+      if (v.has("core")) k = parse_material_ref(v.child("core"), c.materials);
+      if (name == variant) {
+        for (const auto& [mname, mat] : overrides) c.materials[mname] = mat;
+        robot_override = r;
+        core_override = k;
+      }
+    }
+  }
+  if (!variant.empty()) {
+    if (std::find(c.variants.begin(), c.variants.end(), variant) == c.variants.end()) {
+      std::string known;
+      for (const auto& v : c.variants) known += (known.empty() ? "" : ", ") + v;
+      throw Error(format_error(path, "variants", "unknown variant '" + variant + "' (known: " +
+                                                     (known.empty() ? "none" : known) + ")"));
+    }
+    c.variant = variant;
   }
 
   if (top.has("environment")) {
@@ -299,6 +340,8 @@ ScenarioConfig parse_scenario(const std::string& text, const std::string& path) 
     }
   }
 
+  if (robot_override) c.robot.material = *robot_override;
+  if (core_override) c.robot.core_material = *core_override;
   c.start = parse_pose(required(top, "start"));
   c.goal = parse_pose(required(top, "goal"));
 
@@ -349,7 +392,7 @@ ScenarioConfig parse_scenario(const std::string& text, const std::string& path) 
   return c;
 }
 
-ScenarioConfig load_scenario(const std::string& path) {
+ScenarioConfig load_scenario(const std::string& path, const std::string& variant) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw Error(path + ": file not found");
   if (fs::is_directory(path, ec)) throw Error(path + ": is a directory, expected a scenario .yaml file");
@@ -358,7 +401,7 @@ ScenarioConfig load_scenario(const std::string& path) {
   std::ostringstream ss;
   ss << in.rdbuf();
   if (in.bad()) throw Error(path + ": read error");
-  return parse_scenario(ss.str(), path);
+  return parse_scenario(ss.str(), path, variant);
 }
 
 }  // namespace pliant::core

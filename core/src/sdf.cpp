@@ -129,7 +129,33 @@ void edt_1d(const double* f, int n, double* d, int* v, double* z) {
   }
 }
 
-/// One separable EDT pass along `axis`, in place on `data`.
+/// First EDT pass, along x, straight from the mask: squared distance to the nearest target voxel of the
+/// same row (two sweeps), infinite for rows without one.
+void edt_rows(const std::vector<std::uint8_t>& mask, const Eigen::Vector3i& dims, std::uint8_t target,
+              std::vector<float>& out) {
+  const int nx = dims.x();
+  const std::size_t rows = mask.size() / std::size_t(nx);
+  parallel_blocks(rows, 512, 4096, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t r = begin; r < end; ++r) {
+      const std::uint8_t* m = mask.data() + r * std::size_t(nx);
+      float* o = out.data() + r * std::size_t(nx);
+      int last = -1;  // nearest target at or left of x
+      for (int x = 0; x < nx; ++x) {
+        if (m[x] == target) last = x;
+        o[x] = last < 0 ? kInfF : float(x - last);
+      }
+      last = -1;  // nearest target at or right of x
+      for (int x = nx - 1; x >= 0; --x) {
+        if (m[x] == target) last = x;
+        const float right = last < 0 ? kInfF : float(last - x);
+        const float d = std::min(o[x], right);
+        o[x] = d * d;
+      }
+    }
+  });
+}
+
+/// One separable EDT pass along `axis` (FH parabolas; used for y and z), in place on `data`.
 void edt_pass(std::vector<float>& data, const Eigen::Vector3i& dims, int axis) {
   const std::size_t nx = std::size_t(dims.x()), ny = std::size_t(dims.y());
   const int n = dims[axis];
@@ -422,8 +448,8 @@ std::vector<float> distance_transform_sq(const std::vector<std::uint8_t>& mask, 
   }
   std::vector<float> out(n);
   if (n == 0) return out;
-  for (std::size_t i = 0; i < n; ++i) out[i] = mask[i] == target ? 0.0f : kInfF;
-  for (int axis = 0; axis < 3; ++axis) {
+  edt_rows(mask, dims, target, out);
+  for (int axis = 1; axis < 3; ++axis) {
     if (dims[axis] > 1) edt_pass(out, dims, axis);  // a one-voxel axis leaves the values unchanged
   }
   return out;
@@ -443,17 +469,21 @@ SignedDistanceField build_sdf(const GridSpec& spec, const std::vector<std::uint8
     fail("sdf.max_distance", "must be > 0, got " + to_text(double(config.max_distance)));
   }
   const std::size_t n = spec.size();
-  std::vector<std::uint8_t> inside(n);
-  for (std::size_t i = 0; i < n; ++i) inside[i] = occupancy[i] != 0 ? 1 : 0;
-  const std::vector<float> to_inside = distance_transform_sq(inside, spec.dims, 1);
+  const bool binary = std::all_of(occupancy.begin(), occupancy.end(), [](std::uint8_t v) { return v <= 1; });
+  std::vector<std::uint8_t> normalized;
+  if (!binary) {
+    normalized.resize(n);
+    for (std::size_t i = 0; i < n; ++i) normalized[i] = occupancy[i] != 0 ? 1 : 0;
+  }
+  const std::vector<std::uint8_t>& inside = binary ? occupancy : normalized;
+  std::vector<float> values = distance_transform_sq(inside, spec.dims, 1);  // becomes the field in place
   const std::vector<float> to_outside = distance_transform_sq(inside, spec.dims, 0);
 
   const double res = spec.resolution;
-  std::vector<float> values(n);
   parallel_blocks(n, 1 << 16, 1 << 17, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
       values[i] = inside[i] ? float(-res * (std::sqrt(double(to_outside[i])) - 0.5))
-                            : float(res * (std::sqrt(double(to_inside[i])) - 0.5));
+                            : float(res * (std::sqrt(double(values[i])) - 0.5));
     }
   });
 

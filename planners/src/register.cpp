@@ -1,6 +1,7 @@
 // register.cpp — the built-in planner table.
 #include "pliant/planners/register.h"
 
+#include "pliant/planners/astar.h"
 #include "pliant/planners/direct.h"
 
 #include <mutex>
@@ -10,6 +11,8 @@ namespace pliant::planners {
 void register_builtin_planners() {
   static std::once_flag once;
   std::call_once(once, [] {
+    core::register_planner({"astar", "p-weighted A* over 3-D translation (Algorithm 1): optimum of (1-p)*length + p*deformation",
+                            [] { return std::make_unique<AStarPlanner>(); }});
     core::register_planner({"direct", "straight SE(3) segment from start to goal, every sample checked",
                             [] { return std::make_unique<DirectPlanner>(); }});
   });

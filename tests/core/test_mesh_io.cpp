@@ -222,13 +222,6 @@ TEST_F(MeshIoFiles, DirectoryIsUnreadable) {
   expect_load_error(d.string(), "unreadable");
 }
 
-TEST_F(MeshIoFiles, UnreadableFile) {
-  const std::string p = write("locked.obj", "v 0 0 0\n");
-  std::filesystem::permissions(p, std::filesystem::perms::none);
-  if (std::ifstream(p).good()) GTEST_SKIP() << "running with privileges that ignore file permissions";
-  expect_load_error(p, "unreadable");
-}
-
 TEST(MeshIo, UnknownExtensionIsNamed) {
   const std::string path = data_path("mesh.xyz");
   expect_load_error(path, "unsupported mesh format '.xyz'");

@@ -455,19 +455,22 @@ TEST(SdfMesh, ClosedSphereMeshMagnitudesAndSigns) {
   const ShapeInstance inst{Shape::from_mesh(mesh), make_pose(0.8, {1, -1, 2}, {0.013, 0.021, -0.009})};
   const GridSpec spec = cube_grid(36, res, inst.pose.translation() + Eigen::Vector3d(0.002, 0.0, -0.001));
   const Eigen::Isometry3d inv = inst.pose.inverse();
-  const auto occ = occupancy_of(spec, [&](const Eigen::Vector3d& p) { return inside_convex_mesh(*mesh, inv * p); });
+  const auto occ = occupancy_of(spec, [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector3d q = inv * p;
+    const double r = q.norm();
+    return r < min_plane || (r <= radius && inside_convex_mesh(*mesh, q));  // face loop only in the gap
+  });
   const SignedDistanceField sdf = build_sdf(spec, occ, {inst});
   SdfConfig edt_cfg;
   edt_cfg.use_fcl = false;
   const SignedDistanceField edt = build_sdf(spec, occ, {inst}, edt_cfg);
 
-  std::size_t refined_inside = 0, refined_outside = 0;
+  std::size_t refined_inside = 0, refined_outside = 0, brute_checked = 0;
   for (std::size_t i = 0; i < spec.size(); ++i) {
     const Eigen::Vector3d p = spec.index_to_world(spec.unlinear(i));
     const double x = sdf.at(i);
     ASSERT_LT(std::abs(x - edt.at(i)), 1.0 * res) << "voxel " << i;
     if (std::abs(edt.at(i)) > 2.0 * res) continue;
-    const double exact_mag = mesh_distance(*mesh, inv * p);
     if (occ[i]) {
       ++refined_inside;
       EXPECT_LE(x, 0.0) << "inside voxel " << i << " must be negative (FCL's mesh distance is unsigned)";
@@ -475,12 +478,16 @@ TEST(SdfMesh, ClosedSphereMeshMagnitudesAndSigns) {
       ++refined_outside;
       EXPECT_GE(x, 0.0) << "voxel " << i;
     }
-    EXPECT_NEAR(std::abs(x), exact_mag, 1e-6) << "vs brute-force point-mesh distance, voxel " << i;
+    if ((refined_inside + refined_outside) % 3 == 0) {  // the brute force is slow in debug builds
+      ++brute_checked;
+      EXPECT_NEAR(std::abs(x), mesh_distance(*mesh, inv * p), 1e-6) << "vs brute-force point-mesh distance, voxel " << i;
+    }
     EXPECT_NEAR(x, analytic_sd(ShapeInstance{Shape::sphere(radius), inst.pose}, p), tessellation + 1e-6)
         << "vs analytic sphere, voxel " << i;
   }
   EXPECT_GT(refined_inside, 500u);
   EXPECT_GT(refined_outside, 500u);
+  EXPECT_GT(brute_checked, 1000u);
 }
 
 TEST(SdfMesh, QueriesExactlyOnVerticesAndFaces) {

@@ -124,12 +124,15 @@ struct ScenarioConfig {
   ValidationSection validation;
   CalibrationSection calibration;
   double sdf_exact_band = 2.0;
+  std::vector<std::string> variants;  ///< names of the variants the file defines
+  std::string variant;                ///< the variant applied ("" = none)
 };
 
-/// @brief Parse a scenario file. @throws Error "file:line: key.path: problem (value)".
-ScenarioConfig load_scenario(const std::string& path);
+/// @brief Parse a scenario file, optionally applying one of its `variants` (material overrides).
+/// @throws Error "file:line: key.path: problem (value)".
+ScenarioConfig load_scenario(const std::string& path, const std::string& variant = "");
 /// @brief Parse scenario text (`path` is used for messages and relative mesh paths).
-ScenarioConfig parse_scenario(const std::string& text, const std::string& path);
+ScenarioConfig parse_scenario(const std::string& text, const std::string& path, const std::string& variant = "");
 
 /// @brief Build times of the stages of build_world, seconds.
 struct BuildTimes {
