@@ -490,6 +490,42 @@ TEST(SdfMesh, ClosedSphereMeshMagnitudesAndSigns) {
   EXPECT_GT(brute_checked, 1000u);
 }
 
+TEST(SdfMesh, UnionWithAnOverlappingBox) {
+  // Inside voxels near both a mesh and a box need the mesh's own inside test (point_inside).
+  const double res = 0.006;
+  const double radius = 0.07;
+  const auto mesh = uv_sphere(radius, 24, 12);
+  const ShapeInstance ball{Shape::from_mesh(mesh), make_pose(0.3, {0, 1, 0}, {-0.03, 0.0, 0.0})};
+  const ShapeInstance box{Shape::box(Eigen::Vector3d(0.12, 0.08, 0.1)), make_pose(0.6, {1, 0, 1}, {0.05, 0.01, 0.0})};
+  const GridSpec spec = cube_grid(40, res, Eigen::Vector3d(0.01, 0.002, -0.003));
+  const Eigen::Isometry3d inv = ball.pose.inverse();
+  auto in_ball = [&](const Eigen::Vector3d& p) { return inside_convex_mesh(*mesh, inv * p); };
+  const auto occ = occupancy_of(spec, [&](const Eigen::Vector3d& p) { return in_ball(p) || analytic_sd(box, p) < 0.0; });
+  const SignedDistanceField sdf = build_sdf(spec, occ, {ball, box});
+  std::size_t both = 0, checked = 0;
+  for (std::size_t i = 0; i < spec.size(); ++i) {
+    const Eigen::Vector3d p = spec.index_to_world(spec.unlinear(i));
+    const double x = sdf.at(i);
+    if (std::abs(x) > 2.0 * res || (i % 2) != 0) continue;  // the brute-force mesh distance is slow in debug
+    ++checked;
+    const double dm = mesh_distance(*mesh, inv * p);
+    const double db = analytic_sd(box, p);
+    const bool im = in_ball(p), ib = db < 0.0;
+    double expected = 0.0;
+    if (!occ[i]) {
+      expected = std::min(dm, db);
+    } else if (im && ib) {
+      ++both;
+      expected = -std::max(dm, -db);
+    } else {
+      expected = im ? -dm : db;
+    }
+    EXPECT_NEAR(x, expected, 1e-6) << "voxel " << i << " in mesh " << im << " in box " << ib;
+  }
+  EXPECT_GT(checked, 1000u);
+  EXPECT_GT(both, 10u);
+}
+
 TEST(SdfMesh, QueriesExactlyOnVerticesAndFaces) {
   // A mesh cube whose faces and corners sit exactly on voxel centres: FCL leaves its distance
   // uninitialised for a query point touching a triangle; the builder must still return ~0 there.

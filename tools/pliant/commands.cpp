@@ -6,6 +6,10 @@
 #include "pliant/core/scenario.h"
 #include "pliant/core/trajectory.h"
 #include "pliant/planners/register.h"
+#include "pliant/planners/sweep.h"
+#include "plot.h"
+
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -14,6 +18,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <fstream>
+#include <mutex>
 #include <sstream>
 
 namespace pliant::tools {
@@ -49,9 +55,9 @@ std::string fmt_material(const Material& m) {
 
 json jnum(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
-std::unique_ptr<World> load_world(const std::string& path, double* seconds) {
+std::unique_ptr<World> load_world(const std::string& path, const std::string& variant, double* seconds) {
   const auto t0 = Clock::now();
-  ScenarioConfig cfg = load_scenario(path);
+  ScenarioConfig cfg = load_scenario(path, variant);
   auto world = build_world(cfg);
   if (seconds) *seconds = since(t0);
   return world;
@@ -81,7 +87,7 @@ int run_inspect(const InspectOptions& o) {
       throw Error(format_error("--slice", o.slice, "'" + v + "' is not a finite number"));
     slice = r;
   }
-  auto world = load_world(o.scenario, &build_s);
+  auto world = load_world(o.scenario, o.variant, &build_s);
   const World& w = *world;
   const GridSpec& spec = w.grid->spec();
   check_endpoints(w);
@@ -186,7 +192,7 @@ int run_plan(const PlanOptions& o) {
       throw Error(format_error("--set", kv, "expected key=value"));
     sets[kv.substr(0, eq)] = kv.substr(eq + 1);
   }
-  ScenarioConfig cfg = load_scenario(o.scenario);
+  ScenarioConfig cfg = load_scenario(o.scenario, o.variant);
   const std::string name = o.planner.empty() ? cfg.planner.name : o.planner;
   std::map<std::string, std::string> params;
   if (name == cfg.planner.name) params = cfg.planner.params;  // scenario params belong to its planner
@@ -241,6 +247,112 @@ int run_planners() {
     for (const auto& pi : p->params().info())
       std::printf("  %-16s %-7s default %-10s range %-16s %s\n", pi.name.c_str(), pi.type.c_str(),
                   pi.default_value.c_str(), pi.range.c_str(), pi.description.c_str());
+  }
+  return 0;
+}
+
+std::map<std::string, std::string> parse_sets(const std::vector<std::string>& sets) {
+  std::map<std::string, std::string> out;
+  for (const auto& kv : sets) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0) throw Error(format_error("--set", kv, "expected key=value"));
+    out[kv.substr(0, eq)] = kv.substr(eq + 1);
+  }
+  return out;
+}
+
+int run_sweep(const SweepOptions& o) {
+  planners::register_builtin_planners();
+  const std::vector<double> ps = planners::parse_p_range(o.p_range);
+  const auto sets = parse_sets(o.sets);
+  if (sets.count("p")) throw Error(format_error("--set", "p", "p is swept; use --p"));
+  {  // validate the parameters before the build
+    auto probe = create_planner("astar", sets);
+    (void)probe;
+  }
+  const auto t0 = Clock::now();
+  ScenarioConfig cfg = load_scenario(o.scenario, o.variant);
+  auto world = build_world(cfg);
+  const double build_s = since(t0);
+  check_endpoints(*world);
+
+  planners::SweepRequest req;
+  req.world = world.get();
+  req.start = cfg.start;
+  req.goal = cfg.goal;
+  req.p_values = ps;
+  req.params = sets;
+  req.threads = o.threads;
+  req.time_limit = cfg.planner.time_limit;
+  std::mutex bar_mutex;
+  const bool tty = !o.quiet && isatty(2);
+  if (tty)
+    req.progress = [&](std::size_t done, std::size_t total) {
+      std::lock_guard<std::mutex> lock(bar_mutex);
+      const int width = 40, fill = int(width * done / total);
+      std::fprintf(stderr, "\r[%s%s] %zu/%zu", std::string(std::size_t(fill), '#').c_str(),
+                   std::string(std::size_t(width - fill), ' ').c_str(), done, total);
+      if (done == total) std::fprintf(stderr, "\n");
+    };
+  const planners::SweepResult r = planners::run_sweep(req);
+
+  const std::string title = cfg.name + (cfg.variant.empty() ? "" : " / " + cfg.variant);
+  std::printf("sweep        %s: %zu values of p, %zu path classes, %.3f s (lattice costs %.3f s, build %.3f s)\n",
+              title.c_str(), r.runs.size(), r.classes.size(), r.wall_time, r.lattice_time, build_s);
+  std::printf("%-6s %-8s %-12s %-12s %-12s %s\n", "class", "pareto", "length", "length_m", "deformation", "p range");
+  for (const auto& c : r.classes)
+    std::printf("C%-5d %-8s %-12.4f %-12.4f %-12.6g %g..%g (%zu runs)\n", c.id, c.pareto ? "yes" : "no",
+                c.length_steps, c.length_m, c.deformation, c.p_min, c.p_max, c.runs);
+  std::size_t unsolved = 0;
+  for (const auto& run : r.runs) unsolved += run.status != PlanStatus::Solved;
+  if (unsolved) std::printf("unsolved     %zu runs (see the status column)\n", unsolved);
+
+  if (!o.output.empty()) {
+    json j;
+    j["format"] = "pliant.sweep";
+    j["version"] = 1;
+    j["scenario"] = {{"path", std::filesystem::absolute(o.scenario).lexically_normal().string()},
+                     {"name", cfg.name},
+                     {"variant", cfg.variant},
+                     {"sha256", world->scenario_sha256}};
+    json params = json::object();
+    for (const auto& [k, v] : sets) params[k] = v;
+    j["planner"] = {{"name", "astar"}, {"params", params}};
+    j["timing"] = {{"build_s", build_s}, {"lattice_s", r.lattice_time}, {"sweep_s", r.wall_time}};
+    json runs = json::array();
+    std::ostringstream csv;
+    csv << "p,status,length_steps,length_m,deformation,expansions,plan_s,class,pareto\n";
+    for (const auto& run : r.runs) {
+      const bool pareto = run.path_class >= 0 && r.classes[std::size_t(run.path_class)].pareto;
+      runs.push_back({{"p", run.p}, {"status", to_string(run.status)}, {"length_steps", run.length_steps},
+                      {"length_m", run.length_m}, {"deformation", run.deformation}, {"expansions", run.expansions},
+                      {"plan_s", run.plan_time}, {"class", run.path_class}, {"pareto", pareto}});
+      char line[256];
+      std::snprintf(line, sizeof line, "%.6g,%s,%.6f,%.6f,%.6f,%.0f,%.6f,%d,%d\n", run.p, to_string(run.status),
+                    run.length_steps, run.length_m, run.deformation, run.expansions, run.plan_time, run.path_class,
+                    pareto ? 1 : 0);
+      csv << line;
+    }
+    j["runs"] = runs;
+    json classes = json::array(), front = json::array();
+    for (const auto& c : r.classes) {
+      json wps = json::array();
+      for (const auto& w : c.waypoints)
+        wps.push_back({{"position", {w.pose.position.x(), w.pose.position.y(), w.pose.position.z()}}, {"cost", w.cost}});
+      classes.push_back({{"id", c.id}, {"length_steps", c.length_steps}, {"length_m", c.length_m},
+                         {"deformation", c.deformation}, {"p_min", c.p_min}, {"p_max", c.p_max}, {"runs", c.runs},
+                         {"pareto", c.pareto}, {"waypoints", wps}});
+      if (c.pareto) front.push_back(c.id);
+    }
+    j["classes"] = classes;
+    j["pareto_front"] = front;
+    write_text_file_atomic(o.output + ".json", j.dump(2) + "\n");
+    write_text_file_atomic(o.output + ".csv", csv.str());
+    std::printf("written      %s.json %s.csv\n", o.output.c_str(), o.output.c_str());
+  }
+  if (!o.plot.empty()) {
+    write_png(o.plot, plot_pareto(r, title));
+    std::printf("plot         %s\n", o.plot.c_str());
   }
   return 0;
 }

@@ -10,6 +10,7 @@ namespace pliant::tools {
 
 struct InspectOptions {
   std::string scenario;
+  std::string variant;
   std::string slice;        ///< "z=0.1" (world metres), empty = none
   std::string slice_out;    ///< PNG path (default: <scenario name>_slice_<axis>.png)
   std::string json_out;     ///< write the report as JSON
@@ -18,6 +19,7 @@ struct InspectOptions {
 
 struct PlanOptions {
   std::string scenario;
+  std::string variant;
   std::string planner;                  ///< empty = scenario's planner.name
   std::vector<std::string> sets;        ///< key=value
   std::optional<unsigned long long> seed;
@@ -25,8 +27,20 @@ struct PlanOptions {
   std::string output;                   ///< trajectory JSON path, empty = none
 };
 
+struct SweepOptions {
+  std::string scenario;
+  std::string variant;
+  std::string p_range = "0:1:0.01";
+  std::vector<std::string> sets;
+  std::string output;                   ///< prefix: writes PREFIX.json and PREFIX.csv
+  std::string plot;                     ///< PNG path, empty = none
+  unsigned threads = 0;
+  bool quiet = false;
+};
+
 int run_inspect(const InspectOptions& o);
 int run_plan(const PlanOptions& o);
 int run_planners();
+int run_sweep(const SweepOptions& o);
 
 }  // namespace pliant::tools

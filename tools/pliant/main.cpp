@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   inspect->add_option("--slice-out", io.slice_out, "PNG path for --slice (default: <name>_slice_<axis>.png)");
   inspect->add_option("--json", io.json_out, "also write the report as JSON to this file");
   inspect->add_flag("--no-sdf", io.no_sdf, "skip building the signed distance field");
+  inspect->add_option("--variant", io.variant, "apply one of the scenario's variants (material overrides)");
 
   PlanOptions po;
   unsigned long long seed = 0;
@@ -44,6 +45,18 @@ int main(int argc, char** argv) {
   auto* seed_opt = plan->add_option("--seed", seed, "random seed (default: the scenario's planner.seed)");
   auto* tl_opt = plan->add_option("--time-limit", time_limit, "seconds (default: the scenario's planner.time_limit)");
   plan->add_option("-o,--output", po.output, "trajectory JSON file to write");
+  plan->add_option("--variant", po.variant, "apply one of the scenario's variants (material overrides)");
+
+  SweepOptions so;
+  auto* sweep = app.add_subcommand("sweep", "run astar over many values of p; path classes and the Pareto front");
+  sweep->add_option("scenario", so.scenario, "scenario YAML file")->required();
+  sweep->add_option("--p", so.p_range, "FROM:TO:STEP or a comma list (default 0:1:0.01)");
+  sweep->add_option("--set", so.sets, "other astar parameter key=value (repeatable)");
+  sweep->add_option("--variant", so.variant, "apply one of the scenario's variants");
+  sweep->add_option("-o,--output", so.output, "output prefix: writes PREFIX.json and PREFIX.csv");
+  sweep->add_option("--plot", so.plot, "write a PNG of length vs deformation with the path classes");
+  sweep->add_option("--threads", so.threads, "worker threads (default: all cores)");
+  sweep->add_flag("-q,--quiet", so.quiet, "no progress bar");
 
   auto* planners = app.add_subcommand("planners", "list registered planners and their parameters");
 
@@ -65,6 +78,7 @@ int main(int argc, char** argv) {
       return run_plan(po);
     }
     if (*planners) return run_planners();
+    if (*sweep) return run_sweep(so);
   } catch (const pliant::core::Error& e) {
     std::fprintf(stderr, "pliant: error: %s\n", one_line(e.what()).c_str());
     return 1;

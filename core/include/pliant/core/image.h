@@ -24,6 +24,12 @@ void write_png(const std::string& path, const Image& image);
 /// @brief PNG bytes (for tests).
 std::string encode_png(const Image& image);
 
+/// @brief Draw upper-case text with the built-in 5×7 font (`scale` pixels per font pixel).
+/// (x, y) is the top-left corner; each character advances 6·scale pixels.
+void draw_text(Image& image, int x, int y, const std::string& text, std::uint8_t r, std::uint8_t g, std::uint8_t b,
+               int scale = 1);
+int text_width(const std::string& text, int scale = 1);
+
 /// @brief Axis-aligned slice request: axis 0/1/2 = x/y/z, world coordinate `value`.
 struct SliceRequest {
   int axis = 2;

@@ -1,0 +1,13 @@
+// plot.h — PNG plot of a Pareto sweep: length vs deformation, path classes labelled.
+#pragma once
+
+#include "pliant/core/image.h"
+#include "pliant/planners/sweep.h"
+
+#include <string>
+
+namespace pliant::tools {
+
+core::Image plot_pareto(const planners::SweepResult& sweep, const std::string& title);
+
+}  // namespace pliant::tools
