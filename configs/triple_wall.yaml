@@ -36,3 +36,10 @@ planner:
   name: direct
   seed: 1
   time_limit: 30
+# The paper's hard/soft combinations (pliant plan/sweep/inspect --variant NAME). Without a variant
+# the scenario is hard_robot_soft_env.
+variants:
+  hard_robot_soft_env: {}
+  soft_robot_soft_env: {robot: {deformability: 0.5, sensitivity: 2.0}}
+  soft_robot_hard_env: {robot: {deformability: 0.5, sensitivity: 2.0}, materials: {foam: rigid}}
+  hard_robot_hard_env: {materials: {foam: rigid}}   # fully rigid: only the detour remains

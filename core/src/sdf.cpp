@@ -162,9 +162,9 @@ void edt_pass(std::vector<float>& data, const Eigen::Vector3i& dims, int axis) {
   const std::size_t stride = axis == 0 ? 1 : axis == 1 ? nx : nx * ny;
   const std::size_t lines = data.size() / std::size_t(n);
   auto line_base = [&](std::size_t l) -> std::size_t {
-    if (axis == 0) return l * nx;                           // l = y + ny*z
-    if (axis == 1) return (l % nx) + nx * ny * (l / nx);    // l = x + nx*z
-    return l;                                               // l = x + nx*y
+    if (axis == 0) return l * nx;                         // l = y + ny*z
+    if (axis == 1) return (l % nx) + nx * ny * (l / nx);  // l = x + nx*z
+    return l;                                             // l = x + nx*y
   };
   parallel_blocks(lines, 256, 4096, [&](std::size_t begin, std::size_t end) {
     const std::size_t len = std::size_t(n);
@@ -278,13 +278,10 @@ ExactShape make_exact_shape(const ShapeInstance& inst, std::size_t index, double
 }
 
 /// Per-thread query state: a radius-0 FCL sphere used as the query point.
-struct Prober {
-  fcl::Sphered point{0.0};
-  Eigen::Vector3d nudge;  ///< tiny fixed offset that keeps mesh queries off exactly-touching configurations
-  double resolution;
-
+class Prober {
+ public:
   explicit Prober(double res)
-      : nudge(Eigen::Vector3d(0.5377, 0.8314, 0.1385).normalized() * (1e-8 * res)), resolution(res) {}
+      : nudge_(Eigen::Vector3d(0.5377, 0.8314, 0.1385).normalized() * (1e-8 * res)), resolution_(res) {}
 
   /// Unsigned distance from world point p to a primitive's surface; `inside` tells whether p is in it.
   double primitive(const ExactShape& s, const Eigen::Vector3d& p, bool& inside) const {
@@ -292,7 +289,7 @@ struct Prober {
     tf.translation() = p;
     fcl::DistanceRequestd request;  // unsigned, GST_LIBCCD: closed-form sphere-primitive solvers
     fcl::DistanceResultd result;
-    fcl::distance(&point, tf, s.geometry.get(), s.pose, request, result);
+    fcl::distance(&point_, tf, s.geometry.get(), s.pose, request, result);
     if (result.min_distance >= 0.0) {
       inside = false;
       return result.min_distance;
@@ -306,12 +303,16 @@ struct Prober {
   double mesh(const ExactShape& s, const Eigen::Vector3d& p) const {
     const Eigen::Vector3d local = s.inv_pose * p;
     double d = 0.0;
-    if (mesh_query(s, local + nudge, d)) return d;
-    if (mesh_query(s, local - nudge, d)) return d;
-    return 0.0;  // both probes touch a triangle: p is within |nudge| of the surface
+    if (mesh_query(s, local + nudge_, d)) return d;
+    if (mesh_query(s, local - nudge_, d)) return d;
+    return 0.0;  // both probes touch a triangle: p is within |nudge_| of the surface
   }
 
-private:
+ private:
+  fcl::Sphered point_{0.0};
+  Eigen::Vector3d nudge_;  ///< tiny fixed offset that keeps mesh queries off exactly-touching configurations
+  double resolution_;
+
   /// One BVH query in the mesh frame. False when FCL's answer is not self-consistent (it leaves the
   /// distance uninitialised when the query sphere touches a triangle).
   bool mesh_query(const ExactShape& s, const Eigen::Vector3d& local, double& d) const {
@@ -319,11 +320,11 @@ private:
     tf.translation() = local;
     fcl::DistanceRequestd request(true);  // nearest points, for the consistency check
     fcl::DistanceResultd result;
-    fcl::distance(s.geometry.get(), fcl::Transform3d::Identity(), &point, tf, request, result);
+    fcl::distance(s.geometry.get(), fcl::Transform3d::Identity(), &point_, tf, request, result);
     d = result.min_distance;
     if (!std::isfinite(d) || d < 0.0) return false;
     const Eigen::Vector3d& on_mesh = result.nearest_points[0];  // mesh frame (identity pose)
-    return on_mesh.allFinite() && std::abs((local - on_mesh).norm() - d) <= 1e-6 * resolution;
+    return on_mesh.allFinite() && std::abs((local - on_mesh).norm() - d) <= 1e-6 * resolution_;
   }
 };
 
@@ -331,17 +332,16 @@ private:
 void refine_band(const GridSpec& spec, const std::vector<std::uint8_t>& inside,
                  const std::vector<ShapeInstance>& shapes, const SdfConfig& config, std::vector<float>& values) {
   const double res = spec.resolution;
+  const double margin = (config.exact_band + 1.0) * res;  // band + the EDT's half-voxel offset, rounded up
+  std::vector<ExactShape> exact;
+  exact.reserve(shapes.size());
+  for (std::size_t i = 0; i < shapes.size(); ++i) exact.push_back(make_exact_shape(shapes[i], i, margin));
+
   const double band = config.exact_band * res;
   std::vector<std::size_t> voxels;
   for (std::size_t i = 0; i < values.size(); ++i) {
     if (std::abs(values[i]) <= band) voxels.push_back(i);
   }
-  if (voxels.empty()) return;
-
-  const double margin = (config.exact_band + 1.0) * res;
-  std::vector<ExactShape> exact;
-  exact.reserve(shapes.size());
-  for (std::size_t i = 0; i < shapes.size(); ++i) exact.push_back(make_exact_shape(shapes[i], i, margin));
 
   parallel_blocks(voxels.size(), 128, 256, [&](std::size_t begin, std::size_t end) {
     const Prober prober(res);
@@ -356,8 +356,8 @@ void refine_band(const GridSpec& spec, const std::vector<std::uint8_t>& inside,
       }
       if (near.empty()) continue;
       const bool in = inside[idx] != 0;
-      double deepest = -1.0;    // max surface distance over the shapes containing p
-      double nearest = kInfD;   // min surface distance over all shapes
+      double deepest = -1.0;   // max surface distance over the shapes containing p
+      double nearest = kInfD;  // min surface distance over all shapes
       // Primitives first: their containment is exact and may make a mesh's inside test unnecessary.
       for (const ExactShape* s : near) {
         if (s->is_mesh) continue;
@@ -443,8 +443,8 @@ std::vector<float> distance_transform_sq(const std::vector<std::uint8_t>& mask, 
   if (dims.minCoeff() < 0) fail("distance_transform.dims", "dimensions must be >= 0, got " + to_text(dims));
   const std::size_t n = std::size_t(dims.x()) * std::size_t(dims.y()) * std::size_t(dims.z());
   if (mask.size() != n) {
-    fail("distance_transform.mask", "expected " + std::to_string(n) + " values for dims " + to_text(dims) +
-                                        ", got " + std::to_string(mask.size()));
+    fail("distance_transform.mask", "expected " + std::to_string(n) + " values for dims " + to_text(dims) + ", got " +
+                                        std::to_string(mask.size()));
   }
   std::vector<float> out(n);
   if (n == 0) return out;
@@ -502,7 +502,7 @@ SignedDistanceField build_sdf_for_shapes(const GridSpec& spec, const std::vector
     const std::vector<std::uint8_t> mask = voxelize_solid(shapes[s], spec);
     if (mask.size() != occupancy.size()) {
       fail("shapes[" + std::to_string(s) + "]", "voxelization returned " + std::to_string(mask.size()) +
-                                                     " voxels, expected " + std::to_string(occupancy.size()));
+                                                    " voxels, expected " + std::to_string(occupancy.size()));
     }
     for (std::size_t i = 0; i < occupancy.size(); ++i) occupancy[i] |= mask[i] ? 1 : 0;
   }

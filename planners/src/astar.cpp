@@ -187,6 +187,9 @@ PlanResult AStarPlanner::solve(const PlanRequest& req) {
     wp.cost = double(costs->cost(v, &evaluated));
     res.waypoints.push_back(wp);
   }
+  // the lattice reproduces start and goal up to rounding; report the requested positions exactly
+  res.waypoints.front().pose.position = req.start.position;
+  if (!snapped) res.waypoints.back().pose.position = req.goal.position;
   res.stats["length_steps"] = glen[goal];
   res.stats["deformation"] = gdef[goal];
   res.stats["objective"] = gval[goal];

@@ -39,10 +39,14 @@ double cylinder_sd(double r, double h, const Eigen::Vector3d& q) {
 double analytic_sd(const ShapeInstance& s, const Eigen::Vector3d& p) {
   const Eigen::Vector3d q = s.pose.inverse() * p;
   switch (s.shape.kind) {
-    case Shape::Kind::Box: return box_sd(s.shape.size, q);
-    case Shape::Kind::Sphere: return sphere_sd(s.shape.radius, q);
-    case Shape::Kind::Cylinder: return cylinder_sd(s.shape.radius, s.shape.height, q);
-    case Shape::Kind::Mesh: break;
+    case Shape::Kind::Box:
+      return box_sd(s.shape.size, q);
+    case Shape::Kind::Sphere:
+      return sphere_sd(s.shape.radius, q);
+    case Shape::Kind::Cylinder:
+      return cylinder_sd(s.shape.radius, s.shape.height, q);
+    case Shape::Kind::Mesh:
+      break;
   }
   ADD_FAILURE() << "analytic_sd: mesh";
   return 0.0;
@@ -121,7 +125,8 @@ double point_triangle_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& 
 
 double mesh_distance(const TriangleMesh& m, const Eigen::Vector3d& p) {
   double best = std::numeric_limits<double>::infinity();
-  for (const auto& f : m.faces) best = std::min(best, point_triangle_distance(p, m.vertices[f.x()], m.vertices[f.y()], m.vertices[f.z()]));
+  for (const auto& f : m.faces)
+    best = std::min(best, point_triangle_distance(p, m.vertices[f.x()], m.vertices[f.y()], m.vertices[f.z()]));
   return best;
 }
 
@@ -168,8 +173,8 @@ TEST(SdfDistanceTransform, MatchesBruteForceOnRandomMasks) {
           const auto slow = brute_force_edt_sq(mask, dims, target);
           ASSERT_EQ(fast.size(), slow.size());
           for (std::size_t i = 0; i < fast.size(); ++i) {
-            ASSERT_EQ(fast[i], slow[i]) << "seed " << seed << " dims " << dims.transpose() << " density "
-                                        << density << " target " << int(target) << " voxel " << i;
+            ASSERT_EQ(fast[i], slow[i]) << "seed " << seed << " dims " << dims.transpose() << " density " << density
+                                        << " target " << int(target) << " voxel " << i;
           }
         }
       }
@@ -272,7 +277,8 @@ TEST(SdfPrimitives, UnionOfOverlappingShapes) {
   const ShapeInstance a{Shape::sphere(0.09), make_pose(0.0, {0, 0, 1}, {-0.04, 0.0, 0.0})};
   const ShapeInstance b{Shape::box(Eigen::Vector3d(0.16, 0.1, 0.12)), make_pose(0.5, {1, 1, 0}, {0.05, 0.01, 0.0})};
   const GridSpec spec = cube_grid(44, res, Eigen::Vector3d(0.004, 0.0, -0.002));
-  const auto occ = occupancy_of(spec, [&](const Eigen::Vector3d& p) { return analytic_sd(a, p) < 0 || analytic_sd(b, p) < 0; });
+  const auto occ =
+      occupancy_of(spec, [&](const Eigen::Vector3d& p) { return analytic_sd(a, p) < 0 || analytic_sd(b, p) < 0; });
   SdfConfig edt_cfg;
   edt_cfg.use_fcl = false;
   const SignedDistanceField exact = build_sdf(spec, occ, {a, b});
@@ -300,9 +306,8 @@ TEST(SdfPrimitives, UnionOfOverlappingShapes) {
 
 TEST(SdfPrimitives, DeterministicAndForShapesMatchesBuildSdf) {
   const double res = 0.01;
-  const std::vector<ShapeInstance> shapes = {
-      {Shape::cylinder(0.05, 0.2), make_pose(0.3, {1, 0, 0}, {0.0, 0.02, 0.0})},
-      {Shape::sphere(0.06), make_pose(0.0, {0, 0, 1}, {0.07, -0.05, 0.04})}};
+  const std::vector<ShapeInstance> shapes = {{Shape::cylinder(0.05, 0.2), make_pose(0.3, {1, 0, 0}, {0.0, 0.02, 0.0})},
+                                             {Shape::sphere(0.06), make_pose(0.0, {0, 0, 1}, {0.07, -0.05, 0.04})}};
   const GridSpec spec = cube_grid(32, res, Eigen::Vector3d(0.0, 0.0, 0.005));
   const SignedDistanceField first = build_sdf_for_shapes(spec, shapes);
   const SignedDistanceField second = build_sdf_for_shapes(spec, shapes);
@@ -480,7 +485,8 @@ TEST(SdfMesh, ClosedSphereMeshMagnitudesAndSigns) {
     }
     if ((refined_inside + refined_outside) % 3 == 0) {  // the brute force is slow in debug builds
       ++brute_checked;
-      EXPECT_NEAR(std::abs(x), mesh_distance(*mesh, inv * p), 1e-6) << "vs brute-force point-mesh distance, voxel " << i;
+      EXPECT_NEAR(std::abs(x), mesh_distance(*mesh, inv * p), 1e-6)
+          << "vs brute-force point-mesh distance, voxel " << i;
     }
     EXPECT_NEAR(x, analytic_sd(ShapeInstance{Shape::sphere(radius), inst.pose}, p), tessellation + 1e-6)
         << "vs analytic sphere, voxel " << i;
@@ -500,7 +506,8 @@ TEST(SdfMesh, UnionWithAnOverlappingBox) {
   const GridSpec spec = cube_grid(40, res, Eigen::Vector3d(0.01, 0.002, -0.003));
   const Eigen::Isometry3d inv = ball.pose.inverse();
   auto in_ball = [&](const Eigen::Vector3d& p) { return inside_convex_mesh(*mesh, inv * p); };
-  const auto occ = occupancy_of(spec, [&](const Eigen::Vector3d& p) { return in_ball(p) || analytic_sd(box, p) < 0.0; });
+  const auto occ =
+      occupancy_of(spec, [&](const Eigen::Vector3d& p) { return in_ball(p) || analytic_sd(box, p) < 0.0; });
   const SignedDistanceField sdf = build_sdf(spec, occ, {ball, box});
   std::size_t both = 0, checked = 0;
   for (std::size_t i = 0; i < spec.size(); ++i) {

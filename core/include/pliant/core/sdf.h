@@ -16,17 +16,20 @@
 //     inside voxel:  |d| = max over the shapes containing the centre of the distance to their surface,
 //                    a lower bound of the distance to the union's boundary that ignores the internal
 //                    surfaces of overlapping shapes (exact where a single shape contains the centre).
-//   If no shape agrees with the occupancy (boundary disagreement), |d| = min over shapes of |distance|.
+//   An inside voxel that no shape contains (occupancy/geometry disagreement at the boundary) gets the min.
 //   Primitives: outside distances come from FCL (radius-0 sphere vs Box/Sphere/Cylinder, GST_LIBCCD, whose
 //   sphere-primitive solvers are closed forms). Inside a primitive FCL's default query only reports -1 and
 //   its signed (EPA) query is slow, up to ~1e-4 m off on curved shapes and can abort on an assert, so
 //   the depth inside a primitive is computed in closed form. Meshes: fcl::BVHModel<OBBRSS>, whose answer is
 //   the unsigned distance to the surface on both sides; a mesh contains the centre per the occupancy when
-//   it is the only shape near the voxel, otherwise per point_inside() (voxelize.h).
+//   it is the only shape near the voxel, otherwise per point_inside() (voxelize.h). FCL leaves the mesh
+//   distance uninitialised when the query touches a triangle exactly, so mesh queries are nudged by
+//   1e-8 voxel and checked against the reported nearest point (retried, else 0).
 // - A shape is consulted only if its world AABB grown by (exact_band + 1) voxels holds the voxel centre;
 //   a band voxel with no such shape keeps its EDT value. |d| is finally clamped to max_distance (an empty
 //   or full occupancy gives +/- max_distance everywhere).
 // - Work is split over std::thread workers on disjoint ranges; results do not depend on the thread count.
+// - Invalid input (size mismatches, non-positive resolution or dims, bad shapes) throws pliant::core::Error.
 #pragma once
 
 #include "pliant/core/grid.h"
