@@ -38,9 +38,16 @@ struct SweepOptions {
   bool quiet = false;
 };
 
+struct BenchOptions {
+  std::vector<std::string> scenarios;  ///< empty = the bundled paper scenarios
+  std::string config_dir;              ///< where the bundled configs live
+  int repeat = 3;
+};
+
 int run_inspect(const InspectOptions& o);
 int run_plan(const PlanOptions& o);
 int run_planners();
 int run_sweep(const SweepOptions& o);
+int run_bench_astar(const BenchOptions& o);
 
 }  // namespace pliant::tools

@@ -60,6 +60,15 @@ int main(int argc, char** argv) {
 
   auto* planners = app.add_subcommand("planners", "list registered planners and their parameters");
 
+  BenchOptions bo;
+  bo.config_dir = PLIANT_CONFIG_DIR;
+  auto* bench = app.add_subcommand("bench", "benchmarks of the planners (results as a Markdown table)");
+  bench->require_subcommand(1);
+  auto* bench_astar = bench->add_subcommand("astar", "astar time per scenario and variant, and the full p sweep");
+  bench_astar->add_option("scenarios", bo.scenarios, "scenario files (default: triple_wall, multi_cost, pr2_foam)");
+  bench_astar->add_option("--repeat", bo.repeat, "runs per measurement, best is reported (default 3)");
+  bench_astar->add_option("--config-dir", bo.config_dir, "folder of the bundled configs");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -79,6 +88,7 @@ int main(int argc, char** argv) {
     }
     if (*planners) return run_planners();
     if (*sweep) return run_sweep(so);
+    if (*bench_astar) return run_bench_astar(bo);
   } catch (const pliant::core::Error& e) {
     std::fprintf(stderr, "pliant: error: %s\n", one_line(e.what()).c_str());
     return 1;
