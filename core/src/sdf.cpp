@@ -477,7 +477,28 @@ SignedDistanceField build_sdf(const GridSpec& spec, const std::vector<std::uint8
   }
   const std::vector<std::uint8_t>& inside = binary ? occupancy : normalized;
   std::vector<float> values = distance_transform_sq(inside, spec.dims, 1);  // becomes the field in place
-  const std::vector<float> to_outside = distance_transform_sq(inside, spec.dims, 0);
+  // Depth inside: the space beyond the grid counts as outside (along every axis with more than one
+  // voxel; a one-voxel axis is a 2-D slice, treated as an infinite extrusion). A solid cut by or
+  // touching the grid boundary thus gets small depths there, its boundary voxels fall into the exact
+  // FCL band, and the refinement measures the distance to the solid's real surface.
+  std::vector<float> to_outside(n);
+  {
+    Eigen::Vector3i pad;
+    for (int a = 0; a < 3; ++a) pad[a] = spec.dims[a] > 1 ? 1 : 0;
+    const Eigen::Vector3i pd = spec.dims + 2 * pad;
+    std::vector<std::uint8_t> padded(std::size_t(pd.x()) * std::size_t(pd.y()) * std::size_t(pd.z()), 0);
+    const auto pidx = [&](int i, int j, int k) {
+      return std::size_t(i + pad.x()) +
+             std::size_t(pd.x()) * (std::size_t(j + pad.y()) + std::size_t(pd.y()) * std::size_t(k + pad.z()));
+    };
+    for (int k = 0; k < spec.dims.z(); ++k)
+      for (int j = 0; j < spec.dims.y(); ++j)
+        for (int i = 0; i < spec.dims.x(); ++i) padded[pidx(i, j, k)] = inside[spec.linear({i, j, k})];
+    const std::vector<float> d = distance_transform_sq(padded, pd, 0);
+    for (int k = 0; k < spec.dims.z(); ++k)
+      for (int j = 0; j < spec.dims.y(); ++j)
+        for (int i = 0; i < spec.dims.x(); ++i) to_outside[spec.linear({i, j, k})] = d[pidx(i, j, k)];
+  }
 
   const double res = spec.resolution;
   parallel_blocks(n, 1 << 16, 1 << 17, [&](std::size_t begin, std::size_t end) {

@@ -331,8 +331,17 @@ TEST(SdfPrimitives, EmptyAndFullOccupancyClampToMaxDistance) {
   cfg.max_distance = 2.5f;
   const SignedDistanceField empty = build_sdf(spec, std::vector<std::uint8_t>(spec.size(), 0), {}, cfg);
   for (float v : empty.data()) EXPECT_EQ(v, 2.5f);
+  // a grid full of solid: beyond the grid counts as outside, so depth is the distance to the grid boundary
   const SignedDistanceField full = build_sdf(spec, std::vector<std::uint8_t>(spec.size(), 1), {}, cfg);
-  for (float v : full.data()) EXPECT_EQ(v, -2.5f);
+  for (std::size_t i = 0; i < spec.size(); ++i) {
+    const Eigen::Vector3i ijk = spec.unlinear(i);
+    int layer = 5;
+    for (int a = 0; a < 3; ++a) layer = std::min({layer, ijk[a], 5 - ijk[a]});
+    EXPECT_NEAR(full.at(i), -0.01 * (layer + 0.5), 1e-7);
+  }
+  cfg.max_distance = 0.012f;
+  const SignedDistanceField capped = build_sdf(spec, std::vector<std::uint8_t>(spec.size(), 1), {}, cfg);
+  EXPECT_FLOAT_EQ(capped.at(spec.linear({2, 2, 2})), -0.012f);
   EXPECT_DOUBLE_EQ(empty.distance(Eigen::Vector3d(0.01, 0.0, -0.02)), 2.5);
 }
 
@@ -346,7 +355,11 @@ TEST(SdfPrimitives, HalfVoxelConventionOnAnAxisAlignedSlab) {
   SdfConfig cfg;
   cfg.use_fcl = false;
   const SignedDistanceField sdf = build_sdf(spec, occ, {}, cfg);
-  for (int i = 0; i < 10; ++i) EXPECT_NEAR(sdf.at(std::size_t(i)), (i + 0.5 - 5.0) * 0.1, 1e-6) << i;
+  // outside: distance to the surface at x = 5; inside: to the nearer of x = 5 and the grid boundary x = 0
+  for (int i = 0; i < 10; ++i) {
+    const double expected = i >= 5 ? (i + 0.5 - 5.0) * 0.1 : -0.1 * std::min(i + 0.5, 5.0 - (i + 0.5));
+    EXPECT_NEAR(sdf.at(std::size_t(i)), expected, 1e-6) << i;
+  }
   EXPECT_NEAR(sdf.distance(Eigen::Vector3d(0.5, 0.05, 0.05)), 0.0, 1e-7);
   EXPECT_NEAR(sdf.distance(Eigen::Vector3d(0.5, 3.0, -4.0)), 0.0, 1e-7);  // clamped along y, z
   EXPECT_NEAR(sdf.gradient(Eigen::Vector3d(0.52, 0.05, 0.05)).x(), 1.0, 1e-6);
@@ -600,3 +613,21 @@ TEST(SdfErrors, MismatchedSizesAndInvalidInput) {
 
 }  // namespace
 }  // namespace pliant::core
+
+// A solid that touches the grid boundary: the boundary face is a real surface, so depths there are
+// half a voxel (exact after the FCL refinement), not the distance to the far side of the solid.
+TEST(SdfGridBoundary, SolidTouchingTheGridBoundaryHasShallowDepthThere) {
+  using namespace pliant::core;
+  GridSpec spec;
+  spec.resolution = 0.01;
+  spec.dims = Eigen::Vector3i(10, 10, 10);
+  ShapeInstance slab{Shape::box(Eigen::Vector3d(0.1, 0.1, 0.04)), Eigen::Isometry3d::Identity()};
+  slab.pose.translation() = Eigen::Vector3d(0.05, 0.05, 0.02);  // z in [0, 0.04]: touches z = 0
+  const SignedDistanceField sdf = build_sdf_for_shapes(spec, {slab});
+  // centre column: voxel centres at z = 0.005, 0.015, 0.025, 0.035; depth = min(z, 0.04 - z) and
+  // min over the x/y faces (0.045 from the centre column)
+  EXPECT_NEAR(sdf.at(spec.linear({4, 4, 0})), -0.005, 1e-6);
+  EXPECT_NEAR(sdf.at(spec.linear({4, 4, 1})), -0.015, 1e-6);
+  EXPECT_NEAR(sdf.at(spec.linear({4, 4, 3})), -0.005, 1e-6);
+  EXPECT_NEAR(sdf.at(spec.linear({0, 4, 1})), -0.005, 1e-6);  // also touches x = 0
+}

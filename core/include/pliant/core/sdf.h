@@ -9,7 +9,10 @@
 //   lie half a voxel beyond the last centre on its side. With e_in / e_out the squared EDT (voxels^2) to
 //   the nearest inside / outside centre:
 //     outside voxel: d = +res * (sqrt(e_in) - 0.5)        inside voxel: d = -res * (sqrt(e_out) - 0.5)
-//   so a voxel face-adjacent to the other phase gets |d| = res/2.
+//   so a voxel face-adjacent to the other phase gets |d| = res/2. For inside voxels the space beyond
+//   the grid counts as outside (along axes with more than one voxel; a one-voxel axis is a 2-D slice,
+//   i.e. an infinite extrusion): depths never exceed the distance to the grid boundary, and a solid
+//   that touches the boundary gets its exact depth there from the FCL band.
 // - Near-surface refinement (|d| <= exact_band * res, use_fcl, shapes non-empty): the magnitude becomes
 //   the exact distance from the voxel centre to the surfaces of `shapes`; the sign stays the occupancy's.
 //     outside voxel: |d| = min over shapes of the distance to the shape (= distance to their union);
@@ -27,7 +30,7 @@
 //   1e-8 voxel and checked against the reported nearest point (retried, else 0).
 // - A shape is consulted only if its world AABB grown by (exact_band + 1) voxels holds the voxel centre;
 //   a band voxel with no such shape keeps its EDT value. |d| is finally clamped to max_distance (an empty
-//   or full occupancy gives +/- max_distance everywhere).
+//   occupancy gives +max_distance everywhere).
 // - Work is split over std::thread workers on disjoint ranges; results do not depend on the thread count.
 // - Invalid input (size mismatches, non-positive resolution or dims, bad shapes) throws pliant::core::Error.
 #pragma once
