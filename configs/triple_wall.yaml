@@ -33,9 +33,10 @@ robot:
 start: {position: [0.12, 0.04, 0.12]}
 goal: {position: [0.12, 0.44, 0.12]}
 planner:
-  name: direct
+  name: astar
   seed: 1
   time_limit: 30
+  params: {p: 0.5, connectivity: 26}
 # The paper's hard/soft combinations (pliant plan/sweep/inspect --variant NAME). Without a variant
 # the scenario is hard_robot_soft_env.
 variants:

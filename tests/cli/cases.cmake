@@ -36,9 +36,16 @@ pliant_cli_error(bad_slice "--slice: w=3: expected AXIS=VALUE" ARGS inspect ${PR
 pliant_cli_error(slice_outside "--slice: z: 5\\.0+ is outside the grid" ARGS inspect ${PROJECT_SOURCE_DIR}/configs/triple_wall.yaml --slice z=5 --no-sdf)
 pliant_cli_error(unknown_planner "planner: nope: unknown planner \\(known: .*direct" ARGS plan ${PROJECT_SOURCE_DIR}/configs/triple_wall.yaml --planner nope)
 pliant_cli_error(unknown_param "direct: stepp: unknown parameter \\(known: step, max_waypoints\\)"
-  ARGS plan ${PROJECT_SOURCE_DIR}/configs/triple_wall.yaml --set stepp=1 -o ${_work}/keep.json KEEP ${_work}/keep.json)
-pliant_cli_error(param_range "direct: step: out of range" ARGS plan ${PROJECT_SOURCE_DIR}/configs/triple_wall.yaml --set step=-1)
-pliant_cli_error(param_nan "direct: step: must be finite" ARGS plan ${PROJECT_SOURCE_DIR}/configs/triple_wall.yaml --set step=nan)
+  ARGS plan ${PROJECT_SOURCE_DIR}/configs/triple_wall.yaml --planner direct --set stepp=1 -o ${_work}/keep.json KEEP ${_work}/keep.json)
+pliant_cli_error(param_range "direct: step: out of range" ARGS plan ${PROJECT_SOURCE_DIR}/configs/triple_wall.yaml --planner direct --set step=-1)
+pliant_cli_error(param_nan "direct: step: must be finite" ARGS plan ${PROJECT_SOURCE_DIR}/configs/triple_wall.yaml --planner direct --set step=nan)
+pliant_cli_error(astar_p_range "astar: p: out of range \\[0, 1\\], got 1.5" ARGS plan ${PROJECT_SOURCE_DIR}/configs/triple_wall.yaml --set p=1.5)
+pliant_cli_error(astar_connectivity "astar: connectivity: out of range" ARGS plan ${PROJECT_SOURCE_DIR}/configs/triple_wall.yaml --set connectivity=27)
+pliant_cli_error(unknown_variant "variants: unknown variant 'squishy' \\(known: hard_robot_soft_env"
+  ARGS plan ${PROJECT_SOURCE_DIR}/configs/triple_wall.yaml --variant squishy)
+pliant_cli_error(sweep_bad_range "--p: 0:2:0.1: p must be in \\[0, 1\\], got 2" ARGS sweep ${PROJECT_SOURCE_DIR}/configs/triple_wall.yaml --p 0:2:0.1)
+pliant_cli_error(sweep_sets_p "--set: p: p is swept; use --p" ARGS sweep ${PROJECT_SOURCE_DIR}/configs/triple_wall.yaml --set p=0.3)
+pliant_cli_error(no_path "pliant: error: astar: no_path: no feasible lattice path from start to goal" ARGS plan ${PROJECT_SOURCE_DIR}/configs/multi_cost.yaml --variant hard_robot_hard_env)
 pliant_cli_error(bad_set_syntax "--set: step: expected key=value" ARGS plan ${PROJECT_SOURCE_DIR}/configs/triple_wall.yaml --set step)
 pliant_cli_error(unknown_subcommand "pliant: error: .*(see pliant --help)" ARGS frobnicate)
 pliant_cli_error(output_dir_missing "no/such/dir/t\\.json: output directory does not exist"
@@ -48,5 +55,7 @@ pliant_cli_error(output_dir_missing "no/such/dir/t\\.json: output directory does
 add_test(NAME cli.inspect_default COMMAND pliant inspect ${PROJECT_SOURCE_DIR}/configs/triple_wall.yaml
          --slice z=0.12 --slice-out ${_work}/slice.png --json ${_work}/inspect.json)
 set_tests_properties(cli.inspect_default PROPERTIES PASS_REGULAR_EXPRESSION "grid +30 x 60 x 30 = 54000 voxels")
+add_test(NAME cli.sweep_outputs COMMAND ${CMAKE_COMMAND} -DPLIANT=$<TARGET_FILE:pliant> -DWORK=${_work}
+  -DSCENARIO=${PROJECT_SOURCE_DIR}/configs/triple_wall.yaml -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_outputs.cmake)
 add_test(NAME cli.planners COMMAND pliant planners)
 set_tests_properties(cli.planners PROPERTIES PASS_REGULAR_EXPRESSION "direct .*\n +step +double")

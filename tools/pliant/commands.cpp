@@ -232,11 +232,23 @@ int run_plan(const PlanOptions& o) {
   std::printf("planner      %s (seed %llu)\n", name.c_str(), t.seed);
   std::printf("status       %s%s%s\n", to_string(res.status), res.message.empty() ? "" : ": ", res.message.c_str());
   std::printf("time         plan %.4f s, world build %.3f s\n", res.plan_time, build_s);
-  if (res.status == PlanStatus::Solved)
-    std::printf("path         %zu waypoints, length %.4f m, rotation %.3f rad, deformation %.6g, cost integral %.6g\n",
-                t.totals.waypoints, t.totals.length_m, t.totals.rotation_rad, t.totals.deformation, t.totals.cost_integral);
+  if (res.status == PlanStatus::Solved) {
+    std::printf("path         %zu waypoints, length %.4f m", t.totals.waypoints, t.totals.length_m);
+    if (res.stats.count("length_steps")) std::printf(" (%.4f voxel steps)", res.stats.at("length_steps"));
+    std::printf(", rotation %.3f rad, deformation %.6g, cost integral %.6g\n", t.totals.rotation_rad,
+                t.totals.deformation, t.totals.cost_integral);
+    if (res.stats.count("expansions"))
+      std::printf("search       %.0f expansions, %.0f unique states evaluated\n", res.stats.at("expansions"),
+                  res.stats.at("states_evaluated"));
+  }
   if (!o.output.empty()) std::printf("trajectory   %s\n", o.output.c_str());
-  return res.status == PlanStatus::Solved ? 0 : 3;
+  if (res.status != PlanStatus::Solved) {
+    std::fflush(stdout);
+    std::fprintf(stderr, "pliant: error: %s: %s: %s%s\n", name.c_str(), to_string(res.status), res.message.c_str(),
+                 o.output.empty() ? "" : (" (status written to " + o.output + ")").c_str());
+    return 3;
+  }
+  return 0;
 }
 
 int run_planners() {
