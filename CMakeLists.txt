@@ -25,14 +25,13 @@ find_package(fcl 0.7 REQUIRED)
 find_package(assimp REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(fmt REQUIRED)
-find_package(spdlog REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(CLI11 REQUIRED)
 
 # Our own code is -Wall -Wextra clean; third-party headers are included as SYSTEM by their targets.
 set(PLIANT_WARNINGS -Wall -Wextra -Wpedantic -Wno-deprecated-copy -Wno-class-memaccess)
 
+include(cmake/PliantLibrary.cmake)
 add_subdirectory(core)
 add_subdirectory(planners)
 add_subdirectory(sim_validator)

@@ -2,6 +2,7 @@
 #include "pliant/core/planner.h"
 
 #include "pliant/core/error.h"
+#include "pliant/core/text.h"
 
 #include <algorithm>
 #include <cmath>
@@ -44,14 +45,8 @@ void ParamSet::declare_double(const std::string& name, double* target, double de
   info_.push_back({name, "double", fmt_double(def), fmt_double(lo) + ":" + fmt_double(hi), description});
   const std::string owner = owner_;
   entries_[name] = {[=](const std::string& v) {
-                      std::size_t used = 0;
                       double x = 0;
-                      try {
-                        x = std::stod(v, &used);
-                      } catch (const std::exception&) {
-                        used = 0;
-                      }
-                      if (used != v.size() || v.empty())
+                      if (!parse_double(v, x))
                         throw Error(format_error(owner, name, "expected a number, got '" + v + "'"));
                       if (!std::isfinite(x)) throw Error(format_error(owner, name, "must be finite, got '" + v + "'"));
                       if (x < lo || x > hi)
@@ -68,14 +63,8 @@ void ParamSet::declare_int(const std::string& name, long long* target, long long
   info_.push_back({name, "int", std::to_string(def), std::to_string(lo) + ":" + std::to_string(hi), description});
   const std::string owner = owner_;
   entries_[name] = {[=](const std::string& v) {
-                      std::size_t used = 0;
                       long long x = 0;
-                      try {
-                        x = std::stoll(v, &used);
-                      } catch (const std::exception&) {
-                        used = 0;
-                      }
-                      if (used != v.size() || v.empty())
+                      if (!parse_int(v, x))
                         throw Error(format_error(owner, name, "expected an integer, got '" + v + "'"));
                       if (x < lo || x > hi)
                         throw Error(format_error(owner, name,

@@ -2,6 +2,7 @@
 #include "pliant/planners/sweep.h"
 
 #include "pliant/core/error.h"
+#include "pliant/core/text.h"
 #include "pliant/core/trajectory.h"
 #include "pliant/planners/astar.h"
 
@@ -20,14 +21,8 @@ using namespace pliant::core;
 std::vector<double> parse_p_range(const std::string& text) {
   const auto bad = [&](const std::string& why) { throw Error(format_error("--p", text, why)); };
   const auto num = [&](const std::string& s) {
-    std::size_t used = 0;
     double v = 0;
-    try {
-      v = std::stod(s, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != s.size() || !std::isfinite(v)) bad("'" + s + "' is not a finite number");
+    if (!parse_double(s, v) || !std::isfinite(v)) bad("'" + s + "' is not a finite number");
     if (v < 0.0 || v > 1.0) bad("p must be in [0, 1], got " + s);
     return v;
   };
@@ -39,14 +34,8 @@ std::vector<double> parse_p_range(const std::string& text) {
     while (std::getline(ss, part, ':')) parts.push_back(part);
     if (parts.size() != 3) bad("expected FROM:TO:STEP, e.g. 0:1:0.01");
     const double a = num(parts[0]), b = num(parts[1]);
-    std::size_t used = 0;
     double step = 0;
-    try {
-      step = std::stod(parts[2], &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != parts[2].size() || !(step > 0.0) || !std::isfinite(step)) bad("STEP must be a positive number");
+    if (!parse_double(parts[2], step) || !(step > 0.0) || !std::isfinite(step)) bad("STEP must be a positive number");
     if (b < a) bad("TO must not be below FROM");
     const double count = std::floor((b - a) / step + 1e-9);
     if (count > 1e6) bad("more than 10^6 values");

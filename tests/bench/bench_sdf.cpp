@@ -5,6 +5,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include "../support/uv_sphere.h"
+
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstdint>
@@ -42,26 +44,7 @@ std::vector<ShapeInstance> primitive_scene() {
 std::vector<ShapeInstance> mesh_scene() {
   const double r = 0.28;
   const int slices = 48, stacks = 24;  // 2208 triangles
-  auto m = std::make_shared<TriangleMesh>();
-  m->vertices.emplace_back(0.0, 0.0, r);
-  for (int i = 1; i < stacks; ++i) {
-    const double th = kPi * i / stacks;
-    for (int j = 0; j < slices; ++j) {
-      const double ph = 2.0 * kPi * j / slices;
-      m->vertices.emplace_back(r * std::sin(th) * std::cos(ph), r * std::sin(th) * std::sin(ph), r * std::cos(th));
-    }
-  }
-  m->vertices.emplace_back(0.0, 0.0, -r);
-  const int south = int(m->vertices.size()) - 1;
-  auto id = [&](int i, int j) { return 1 + (i - 1) * slices + (j % slices); };
-  for (int j = 0; j < slices; ++j) m->faces.emplace_back(0, id(1, j), id(1, j + 1));
-  for (int i = 1; i < stacks - 1; ++i) {
-    for (int j = 0; j < slices; ++j) {
-      m->faces.emplace_back(id(i, j), id(i + 1, j), id(i + 1, j + 1));
-      m->faces.emplace_back(id(i, j), id(i + 1, j + 1), id(i, j + 1));
-    }
-  }
-  for (int j = 0; j < slices; ++j) m->faces.emplace_back(south, id(stacks - 1, j + 1), id(stacks - 1, j));
+  auto m = pliant::test::uv_sphere(r, slices, stacks);
   return {{Shape::from_mesh(m), pose(0.3, {0, 1, 1}, {0.01, -0.02, 0.015})}};
 }
 

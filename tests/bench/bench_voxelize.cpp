@@ -5,38 +5,15 @@
 
 #include <benchmark/benchmark.h>
 
+#include "../support/uv_sphere.h"
+
 #include <cmath>
 
 using namespace pliant::core;
 
-namespace {
-std::shared_ptr<const TriangleMesh> uv_sphere(double r, int slices, int stacks) {
-  auto m = std::make_shared<TriangleMesh>();
-  m->vertices.emplace_back(0, 0, -r);
-  for (int j = 1; j < stacks; ++j) {
-    const double th = M_PI * j / stacks - M_PI / 2;
-    for (int i = 0; i < slices; ++i) {
-      const double ph = 2 * M_PI * i / slices;
-      m->vertices.emplace_back(r * std::cos(th) * std::cos(ph), r * std::cos(th) * std::sin(ph), r * std::sin(th));
-    }
-  }
-  m->vertices.emplace_back(0, 0, r);
-  const int top = int(m->vertices.size()) - 1;
-  for (int i = 0; i < slices; ++i) m->faces.emplace_back(0, 1 + (i + 1) % slices, 1 + i);
-  for (int j = 0; j + 2 < stacks; ++j)
-    for (int i = 0; i < slices; ++i) {
-      const int a = 1 + j * slices + i, b = 1 + j * slices + (i + 1) % slices;
-      m->faces.emplace_back(a, b, b + slices);
-      m->faces.emplace_back(a, b + slices, a + slices);
-    }
-  const int last = 1 + (stacks - 2) * slices;
-  for (int i = 0; i < slices; ++i) m->faces.emplace_back(last + i, last + (i + 1) % slices, top);
-  return m;
-}
-}  // namespace
 
 static void BM_Voxelize_Mesh10k_100cubed(benchmark::State& state) {
-  const auto mesh = uv_sphere(0.35, 71, 71);
+  const auto mesh = pliant::test::uv_sphere(0.35, 71, 71);
   GridSpec g;
   g.origin = Eigen::Vector3d::Constant(-0.4);
   g.resolution = 0.008;

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../support/uv_sphere.h"
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -73,31 +75,6 @@ Eigen::Isometry3d make_pose(double angle, const Eigen::Vector3d& axis, const Eig
   return pose;
 }
 
-/// Closed UV sphere, faces counter-clockwise seen from outside.
-std::shared_ptr<TriangleMesh> uv_sphere(double r, int slices, int stacks) {
-  auto m = std::make_shared<TriangleMesh>();
-  m->vertices.emplace_back(0.0, 0.0, r);
-  for (int i = 1; i < stacks; ++i) {
-    const double th = kPi * i / stacks;
-    for (int j = 0; j < slices; ++j) {
-      const double ph = 2.0 * kPi * j / slices;
-      m->vertices.emplace_back(r * std::sin(th) * std::cos(ph), r * std::sin(th) * std::sin(ph), r * std::cos(th));
-    }
-  }
-  m->vertices.emplace_back(0.0, 0.0, -r);
-  const int south = int(m->vertices.size()) - 1;
-  auto id = [&](int i, int j) { return 1 + (i - 1) * slices + (j % slices); };
-  for (int j = 0; j < slices; ++j) m->faces.emplace_back(0, id(1, j), id(1, j + 1));
-  for (int i = 1; i < stacks - 1; ++i) {
-    for (int j = 0; j < slices; ++j) {
-      m->faces.emplace_back(id(i, j), id(i + 1, j), id(i + 1, j + 1));
-      m->faces.emplace_back(id(i, j), id(i + 1, j + 1), id(i, j + 1));
-    }
-  }
-  for (int j = 0; j < slices; ++j) m->faces.emplace_back(south, id(stacks - 1, j + 1), id(stacks - 1, j));
-  m->source = "uv_sphere";
-  return m;
-}
 
 /// Exact point-triangle distance (Ericson, Real-Time Collision Detection §5.1.5).
 double point_triangle_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
@@ -458,7 +435,7 @@ TEST(SdfGradient, RadialUnitInTheBulkOfASphere) {
 TEST(SdfMesh, ClosedSphereMeshMagnitudesAndSigns) {
   const double res = 0.006;
   const double radius = 0.08;
-  const auto mesh = uv_sphere(radius, 32, 16);
+  const auto mesh = pliant::test::uv_sphere(radius, 32, 16);
   // Hausdorff distance between the sphere and its inscribed polyhedron bounds |d_mesh - d_sphere|.
   double min_plane = radius;
   for (const auto& f : mesh->faces) {
@@ -513,7 +490,7 @@ TEST(SdfMesh, UnionWithAnOverlappingBox) {
   // Inside voxels near both a mesh and a box need the mesh's own inside test (point_inside).
   const double res = 0.006;
   const double radius = 0.07;
-  const auto mesh = uv_sphere(radius, 24, 12);
+  const auto mesh = pliant::test::uv_sphere(radius, 24, 12);
   const ShapeInstance ball{Shape::from_mesh(mesh), make_pose(0.3, {0, 1, 0}, {-0.03, 0.0, 0.0})};
   const ShapeInstance box{Shape::box(Eigen::Vector3d(0.12, 0.08, 0.1)), make_pose(0.6, {1, 0, 1}, {0.05, 0.01, 0.0})};
   const GridSpec spec = cube_grid(40, res, Eigen::Vector3d(0.01, 0.002, -0.003));

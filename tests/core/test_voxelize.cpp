@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../support/uv_sphere.h"
+
 #include <Eigen/Geometry>
 
 #include <cmath>
@@ -76,28 +78,6 @@ std::shared_ptr<const TriangleMesh> cube_mesh(double edge) {
   return load_mesh(data_path("cube.obj"), opt);
 }
 
-/// UV sphere with `slices` x `stacks` (2 * slices * (stacks - 1) triangles), outward faces.
-std::shared_ptr<const TriangleMesh> uv_sphere(double r, int slices, int stacks) {
-  auto m = std::make_shared<TriangleMesh>();
-  m->vertices.emplace_back(0.0, 0.0, r);
-  for (int i = 1; i < stacks; ++i)
-    for (int j = 0; j < slices; ++j) {
-      const double th = M_PI * i / stacks, ph = 2.0 * M_PI * j / slices;
-      m->vertices.emplace_back(r * std::sin(th) * std::cos(ph), r * std::sin(th) * std::sin(ph), r * std::cos(th));
-    }
-  m->vertices.emplace_back(0.0, 0.0, -r);
-  const int south = int(m->vertices.size()) - 1;
-  auto ring = [slices](int i, int j) { return 1 + (i - 1) * slices + (j % slices); };
-  for (int j = 0; j < slices; ++j) m->faces.emplace_back(0, ring(1, j), ring(1, j + 1));
-  for (int i = 1; i < stacks - 1; ++i)
-    for (int j = 0; j < slices; ++j) {
-      m->faces.emplace_back(ring(i, j), ring(i + 1, j), ring(i + 1, j + 1));
-      m->faces.emplace_back(ring(i, j), ring(i + 1, j + 1), ring(i, j + 1));
-    }
-  for (int j = 0; j < slices; ++j) m->faces.emplace_back(south, ring(stacks - 1, j + 1), ring(stacks - 1, j));
-  m->source = "uv_sphere";
-  return m;
-}
 
 double mesh_volume(const TriangleMesh& m) {
   double v = 0.0;
@@ -316,7 +296,7 @@ TEST(VoxelizeMesh, SphereWithOpenPolarCapStillFills) {
   // Remove the whole north fan (21 triangles, a 16 mm wide opening): every z ray through it is
   // broken, the x and y rays still decide.
   const GridSpec g = make_grid(-0.08, 0.004, 40);
-  const auto closed = uv_sphere(0.05, 21, 20);
+  const auto closed = pliant::test::uv_sphere(0.05, 21, 20);
   auto open = std::make_shared<TriangleMesh>(*closed);
   open->faces.erase(open->faces.begin(), open->faces.begin() + 21);
   const Eigen::Isometry3d pose = make_pose(Eigen::Vector3d(0.0021, 0.0013, -0.0017), 0.2, Eigen::Vector3d(1, 0, 1));
@@ -405,7 +385,7 @@ TEST(VoxelizeMesh, PointInsideAgreesWithVoxelizer) {
 
 // Timing of this case lives in tests/bench/bench_voxelize.cpp; here only the result is checked.
 TEST(VoxelizeMesh, TenThousandTrianglesOnAHundredCubedGridIsAccurate) {
-  const auto mesh = uv_sphere(0.35, 71, 71);  // 9 940 triangles
+  const auto mesh = pliant::test::uv_sphere(0.35, 71, 71);  // 9 940 triangles
   ASSERT_GE(mesh->faces.size(), 9900u);
   const GridSpec g = make_grid(-0.4, 0.008, 100);
   const ShapeInstance s{Shape::from_mesh(mesh), make_pose(Eigen::Vector3d(0.0013, -0.0021, 0.0007), 0.3, Eigen::Vector3d(1, 2, 3))};

@@ -4,6 +4,7 @@
 #include "pliant/core/error.h"
 #include "pliant/core/image.h"
 #include "pliant/core/scenario.h"
+#include "pliant/core/text.h"
 #include "pliant/core/trajectory.h"
 #include "pliant/planners/register.h"
 #include "pliant/planners/sweep.h"
@@ -77,13 +78,7 @@ int run_inspect(const InspectOptions& o) {
     SliceRequest r;
     r.axis = int(std::string("xyz").find(axis));
     const std::string v = o.slice.substr(eq + 1);
-    std::size_t used = 0;
-    try {
-      r.value = std::stod(v, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != v.size() || !std::isfinite(r.value))
+    if (!parse_double(v, r.value) || !std::isfinite(r.value))
       throw Error(format_error("--slice", o.slice, "'" + v + "' is not a finite number"));
     slice = r;
   }
