@@ -179,6 +179,22 @@ TEST(AStar, StatusesAndCounters) {
   EXPECT_EQ(a.solve(req).status, PlanStatus::IterationLimit);
 }
 
+TEST(AStar, TimeLimit) {
+  // the time limit is checked every 1024 expansions; the triple-wall detour needs ~17 000
+  planners::register_builtin_planners();
+  auto w = build_world(load_scenario(std::string(PLIANT_SOURCE_ROOT) + "/configs/triple_wall.yaml"));
+  auto a = create_planner("astar", {{"p", "0.5"}});
+  PlanRequest req;
+  req.world = w.get();
+  req.start = w->config.start;
+  req.goal = w->config.goal;
+  req.time_limit = 0.0;
+  const PlanResult r = a->solve(req);
+  EXPECT_EQ(r.status, PlanStatus::Timeout);
+  EXPECT_TRUE(r.waypoints.empty());
+  EXPECT_GE(r.stats.at("expansions"), 1024.0);
+}
+
 namespace {
 std::unique_ptr<World> bundled(const std::string& name, const std::string& variant) {
   return build_world(load_scenario(std::string(PLIANT_SOURCE_ROOT) + "/configs/" + name + ".yaml", variant));
