@@ -28,6 +28,11 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(CLI11 REQUIRED)
+# sim_validator only: Bullet in double precision (bullet-float64), gRPC + Protobuf for the service.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(BULLET64 REQUIRED bullet-float64)
+find_package(Protobuf REQUIRED)
+find_package(gRPC CONFIG REQUIRED)
 
 # Our own code is -Wall -Wextra clean; third-party headers are included as SYSTEM by their targets.
 set(PLIANT_WARNINGS -Wall -Wextra -Wpedantic -Wno-deprecated-copy -Wno-class-memaccess)

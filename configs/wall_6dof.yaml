@@ -25,6 +25,10 @@ robot:
   core: {shape: box, size: [0.016, 0.016, 0.016], material: rigid}
 start: {position: [0.2, 0.064, 0.2]}
 goal: {position: [0.2, 0.336, 0.2]}
+# used by `pliant bench sampling` to tell which hole a path went through (nearest to the path)
+passages:
+  - {name: small_hole, position: [0.120, 0.2, 0.200]}
+  - {name: large_hole, position: [0.276, 0.2, 0.196]}
 planner:
   name: gradient_trrt
   seed: 1

@@ -1,5 +1,9 @@
-# pliant::sim_validator — the Bullet validation side (issue 5). Today: tetrahedral meshes of the
-# planner's voxels and their volume measures, which the Bullet replay builds on. Bullet is linked
-# only here once the server lands.
+# pliant::sim_validator — the Bullet validation side (issue 5): tetrahedral meshes of the planner's
+# voxels, volume measures and the Bullet replay (src/). Bullet is linked only here, privately, in
+# double precision (bullet-float64); no Bullet header is public. The gRPC service lives in proto/
+# (generated code), client/ (pliant::validator_client) and tools/ (the pliant-validator program).
 pliant_add_library(pliant_sim_validator sim_validator)
-target_link_libraries(pliant_sim_validator PUBLIC Eigen3::Eigen)
+target_link_libraries(pliant_sim_validator PUBLIC pliant::core Eigen3::Eigen
+  PRIVATE ${BULLET64_LINK_LIBRARIES} nlohmann_json::nlohmann_json)
+target_include_directories(pliant_sim_validator SYSTEM PRIVATE ${BULLET64_INCLUDE_DIRS})
+target_compile_options(pliant_sim_validator PRIVATE ${BULLET64_CFLAGS_OTHER})

@@ -203,7 +203,7 @@ ScenarioConfig parse_scenario(const std::string& text, const std::string& path, 
   Field top{root, path, ""};
   if (!root.IsDefined() || root.IsNull()) top.fail("the file is empty");
   top.expect_map({"name", "description", "grid", "materials", "environment", "robot", "start", "goal", "planner",
-                  "validation", "calibration", "sdf", "variants"});
+                  "validation", "calibration", "sdf", "variants", "passages"});
   c.name = top.has("name") ? top.child("name").string() : fs::path(path).stem().string();
   if (top.has("description")) c.description = top.child("description").string();
 
@@ -383,6 +383,20 @@ ScenarioConfig parse_scenario(const std::string& text, const std::string& path, 
     k.expect_map({"scale", "unit"});
     if (k.has("scale")) c.calibration.scale = k.child("scale").number(0.0, 1e30);
     if (k.has("unit")) c.calibration.unit = k.child("unit").string();
+  }
+  if (top.has("passages")) {
+    Field ps = top.child("passages");
+    if (!ps.node.IsSequence()) ps.fail("expected a list of {name, position}");
+    for (std::size_t i = 0; i < ps.node.size(); ++i) {
+      Field f = ps.item(i);
+      f.expect_map({"name", "position"});
+      Passage p;
+      p.name = required(f, "name").string();
+      p.position = required(f, "position").vec3(-kBig, kBig);
+      for (const auto& q : c.passages)
+        if (q.name == p.name) f.child("name").fail("duplicate passage name '" + p.name + "'");
+      c.passages.push_back(p);
+    }
   }
   if (top.has("sdf")) {
     Field s = top.child("sdf");

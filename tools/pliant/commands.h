@@ -44,10 +44,21 @@ struct BenchOptions {
   int repeat = 3;
 };
 
+struct SamplingBenchOptions {
+  std::string scenario;
+  std::string variant;
+  unsigned runs = 30;
+  double time_limit = 60.0;
+  std::vector<std::string> sets;   ///< applied to every configuration
+  std::string output;              ///< prefix: PREFIX.md, PREFIX.csv, PREFIX.log (OMPL)
+};
+
 int run_inspect(const InspectOptions& o);
 int run_plan(const PlanOptions& o);
 int run_planners();
 int run_sweep(const SweepOptions& o);
 int run_bench_astar(const BenchOptions& o);
+int run_bench_sampling(const SamplingBenchOptions& o);
+std::map<std::string, std::string> parse_sets(const std::vector<std::string>& sets);
 
 }  // namespace pliant::tools

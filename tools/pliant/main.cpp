@@ -69,6 +69,16 @@ int main(int argc, char** argv) {
   bench_astar->add_option("--repeat", bo.repeat, "runs per measurement, best is reported (default 3)");
   bench_astar->add_option("--config-dir", bo.config_dir, "folder of the bundled configs");
 
+  SamplingBenchOptions sbo;
+  auto* bench_sampling =
+      bench->add_subcommand("sampling", "Table I analogue: trrt and gradient_trrt at nFailMax 10/20 and ompl_trrt");
+  bench_sampling->add_option("scenario", sbo.scenario, "scenario file (e.g. configs/wall_6dof.yaml)")->required();
+  bench_sampling->add_option("--runs", sbo.runs, "runs per configuration, seeds 1..N (default 30)");
+  bench_sampling->add_option("--time-limit", sbo.time_limit, "seconds per run (default 60)");
+  bench_sampling->add_option("--set", sbo.sets, "parameter key=value for every configuration (repeatable)");
+  bench_sampling->add_option("--variant", sbo.variant, "apply one of the scenario's variants");
+  bench_sampling->add_option("-o,--output", sbo.output, "prefix: writes PREFIX.md, PREFIX.csv and PREFIX.log (OMPL log)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -89,6 +99,7 @@ int main(int argc, char** argv) {
     if (*planners) return run_planners();
     if (*sweep) return run_sweep(so);
     if (*bench_astar) return run_bench_astar(bo);
+    if (*bench_sampling) return run_bench_sampling(sbo);
   } catch (const pliant::core::Error& e) {
     std::fprintf(stderr, "pliant: error: %s\n", one_line(e.what()).c_str());
     return 1;

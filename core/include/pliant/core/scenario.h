@@ -110,6 +110,12 @@ struct CalibrationSection {
   std::string unit = "m^3";     ///< the measured unit
 };
 
+/// @brief A named place a path may pass through (e.g. a hole), used to classify paths in benchmarks.
+struct Passage {
+  std::string name;
+  Eigen::Vector3d position{0.0, 0.0, 0.0};
+};
+
 /// @brief A parsed scenario file.
 struct ScenarioConfig {
   std::string path;    ///< file it was read from
@@ -124,6 +130,7 @@ struct ScenarioConfig {
   ValidationSection validation;
   CalibrationSection calibration;
   double sdf_exact_band = 2.0;
+  std::vector<Passage> passages;      ///< optional named passages (benchmark classification)
   std::vector<std::string> variants;  ///< names of the variants the file defines
   std::string variant;                ///< the variant applied ("" = none)
 };
