@@ -7,3 +7,6 @@ target_link_libraries(pliant_sim_validator PUBLIC pliant::core Eigen3::Eigen
   PRIVATE ${BULLET64_LINK_LIBRARIES} nlohmann_json::nlohmann_json)
 target_include_directories(pliant_sim_validator SYSTEM PRIVATE ${BULLET64_INCLUDE_DIRS})
 target_compile_options(pliant_sim_validator PRIVATE ${BULLET64_CFLAGS_OTHER})
+# Bullet's own templates (btSoftBody::TetraScratch) trip -Wmaybe-uninitialized when instantiated here.
+set_source_files_properties(src/replay.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+add_subdirectory(tools)

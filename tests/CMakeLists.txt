@@ -19,6 +19,15 @@ target_compile_definitions(pliant_planner_tests PRIVATE
   PLIANT_TEST_DATA="${PLIANT_TEST_DATA}" PLIANT_SOURCE_ROOT="${PLIANT_SOURCE_ROOT}")
 gtest_discover_tests(pliant_planner_tests DISCOVERY_TIMEOUT 60)
 
+# Bullet replay and the validator service (tests/sim_validator).
+file(GLOB PLIANT_SIM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sim_validator/*.cpp)
+add_executable(pliant_sim_validator_tests ${PLIANT_SIM_TEST_SOURCES})
+target_link_libraries(pliant_sim_validator_tests PRIVATE pliant::sim_validator GTest::gtest_main)
+target_compile_options(pliant_sim_validator_tests PRIVATE ${PLIANT_WARNINGS})
+target_compile_definitions(pliant_sim_validator_tests PRIVATE
+  PLIANT_SIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/sim_validator/data" PLIANT_SOURCE_ROOT="${PLIANT_SOURCE_ROOT}")
+gtest_discover_tests(pliant_sim_validator_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
 # CLI behaviour: every bad input gives one error line and a non-zero exit (tests/cli/cases.cmake).
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli/cases.cmake)
 

@@ -51,6 +51,7 @@ std::vector<SamplingBenchRun> run_sampling_bench(const SamplingBenchRequest& req
     p.gradient_step = get("gradient_step", p.gradient_step);
     p.max_states_failed = (long long)get("max_states_failed", double(p.max_states_failed));
     p.gradient_max_steps = (long long)get("gradient_max_steps", double(p.gradient_max_steps));
+    p.peak_edge_test = probe->params().has("peak_edge_test") && probe->params().get("peak_edge_test") == "true";
     ob::PlannerPtr planner = detail::build_planner(c.planner, cs, p);
     std::string name = c.label;
     for (char& ch : name)

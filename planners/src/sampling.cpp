@@ -62,6 +62,7 @@ ob::PlannerPtr build_planner(const std::string& kind, const std::shared_ptr<Cost
   t->k_constant = p.k_constant;
   t->gradient_step = p.gradient_step;
   t->gradient_max_steps = double(p.gradient_max_steps);
+  t->peak_edge_test = p.peak_edge_test ? 1.0 : 0.0;
   return t;
 }
 
@@ -162,6 +163,8 @@ public:
                           "nFailMax: consecutive failed transition tests before T rises");
       params_.declare_double("k_constant", &p.k_constant, 0.0, 0.0, 1e12,
                              "K in exp(-(dc/d)/(K T)); 0 = mean start/goal cost, 1 if that is 0");
+      params_.declare_bool("peak_edge_test", &p.peak_edge_test, false,
+                           "transition test on the highest cost along the edge instead of the end state");
     }
     if (kind_ == "gradient_trrt") {
       params_.declare_double("gradient_step", &p.gradient_step, 0.0, 0.0, 1.0, "descent step, metres; 0 = one voxel");

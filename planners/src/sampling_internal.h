@@ -19,6 +19,7 @@ struct SamplingParams {
   double frontier_threshold = 0, frontier_node_ratio = 0.1, cost_threshold = 1e30, k_constant = 0;
   double motion_step = 0, gradient_step = 0;
   long long max_iterations = 0, smooth = 0, max_states_failed = 10, gradient_max_steps = 20;
+  bool peak_edge_test = false;
 };
 
 /// Create the OMPL planner of `kind` on `cs` with `params` (not yet seeded).

@@ -31,6 +31,7 @@ TRRT::TRRT(std::shared_ptr<const CostSpace> cs, bool gradient)
   declare("frontier_node_ratio", &frontier_node_ratio, "0.:.01:1.");
   declare("cost_threshold", &cost_threshold, "0.:1.:1e30");
   declare("k_constant", &k_constant, "0.:0.1:1e9");
+  declare("peak_edge_test", &peak_edge_test, "0:1:1");
   if (gradient_) {
     declare("gradient_step", &gradient_step, "0.:0.001:1.");
     declare("gradient_max_steps", &gradient_max_steps, "1:1:1000");
@@ -91,6 +92,39 @@ bool TRRT::transition_test(double c_parent, double c_child, double distance) {
   }
   stats_["transition_rejections"] += 1;
   return false;
+}
+
+TRRT::EdgeProfile TRRT::profile(const ob::State* a, const ob::State* b, double cost_a) const {
+  EdgeProfile e;
+  e.end_cost = state_cost(*cs_, b);
+  if (!core::cost_feasible(e.end_cost)) return e;
+  e.peak = e.end_cost;
+  e.t_peak = 1.0;
+  const int n = std::max(1, int(std::ceil(sweep_distance(*cs_, a, b) / cs_->motion_step)));
+  ob::State* tmp = si_->allocState();
+  bool ok = true;
+  for (int i = 1; i < n; ++i) {
+    const double t = double(i) / n;
+    si_->getStateSpace()->interpolate(a, b, t, tmp);
+    const double c = state_cost(*cs_, tmp);
+    if (!core::cost_feasible(c)) {
+      ok = false;
+      break;
+    }
+    if (c > e.peak) {
+      e.peak = c;
+      e.t_peak = t;
+    }
+  }
+  si_->freeState(tmp);
+  e.valid = ok;
+  (void)cost_a;
+  return e;
+}
+
+bool TRRT::edge_transition(double cost_a, const EdgeProfile& e, double distance) {
+  if (peak_edge_test > 0) return transition_test(cost_a, e.peak, std::max(e.t_peak * distance, 1e-12));
+  return transition_test(cost_a, e.end_cost, distance);
 }
 
 bool TRRT::min_expand_control(double rand_distance) {
@@ -176,19 +210,23 @@ ob::PlannerStatus TRRT::solve(const ob::PlannerTerminationCondition& ptc) {
     if (!to_goal && !min_expand_control(d_rand)) continue;
     if (d_rand > range_) si_->getStateSpace()->interpolate(near->state, rand, range_ / d_rand, cand);
     else si_->copyState(cand, rand);
-    if (!si_->checkMotion(near->state, cand)) continue;
-    double c_new = state_cost(*cs_, cand);
-    const double d_new = si_->distance(near->state, cand);
-    bool accepted = transition_test(near->cost, c_new, d_new);
-    if (!accepted && gradient_ && descend(cand, &c_new) && si_->checkMotion(near->state, cand))
-      accepted = transition_test(near->cost, c_new, si_->distance(near->state, cand));
+    EdgeProfile edge = profile(near->state, cand, near->cost);
+    if (!edge.valid) continue;
+    double c_new = edge.end_cost;
+    bool accepted = edge_transition(near->cost, edge, si_->distance(near->state, cand));
+    if (!accepted && gradient_ && descend(cand, &c_new)) {
+      edge = profile(near->state, cand, near->cost);
+      accepted = edge.valid && edge_transition(near->cost, edge, si_->distance(near->state, cand));
+    }
     if (!accepted) continue;
     Motion* added = add_motion(cand, near, c_new);
     // try to connect the new node to the goal
-    if (si_->distance(added->state, goal->getState()) <= goal_tol && si_->checkMotion(added->state, goal->getState()) &&
-        transition_test(added->cost, c_goal, si_->distance(added->state, goal->getState()))) {
-      solution = add_motion(goal->getState(), added, c_goal);
-      break;
+    if (si_->distance(added->state, goal->getState()) <= goal_tol) {
+      const EdgeProfile to_goal = profile(added->state, goal->getState(), added->cost);
+      if (to_goal.valid && edge_transition(added->cost, to_goal, si_->distance(added->state, goal->getState()))) {
+        solution = add_motion(goal->getState(), added, c_goal);
+        break;
+      }
     }
   }
   si_->freeState(rand);

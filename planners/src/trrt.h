@@ -3,7 +3,10 @@
 // T-RRT: L. Jaillet, J. Cortés, T. Siméon, "Sampling-Based Path Planning on Configuration-Space
 // Costmaps", IEEE Trans. Robotics 26(4), 2010 — Algorithms 1–3: an RRT whose extensions must pass a
 // transition test  p = exp(−(Δc/d) / (K·T))  (downhill always accepted, states above cost_threshold
-// never); the temperature T is divided by temp_change_factor after each accepted uphill move and
+// never). By default the test compares the new state with its parent, as in the paper; with
+// peak_edge_test the climb is measured to the highest cost sampled along the edge (at motion_step
+// resolution) over the distance to that point, so a long extension cannot tunnel through a costly
+// region to a cheap state; the temperature T is divided by temp_change_factor after each accepted uphill move and
 // multiplied by it after more than max_states_failed (nFailMax) consecutive rejections; frontier
 // control (MinExpandControl) caps refinement expansions (shorter than frontier_threshold) at
 // frontier_node_ratio of all expansions. OMPL 1.5's TRRT dropped nFailMax (2015), hence this class.
@@ -58,6 +61,7 @@ public:
   double goal_tolerance = 0.0;        ///< connect attempts when this close to the goal; 0 = range
   double gradient_step = 0.0;         ///< metres per descent step; 0 = one voxel
   double gradient_max_steps = 20;
+  double peak_edge_test = 0;          ///< 1: transition test on the edge's highest cost, 0: end state
 
 private:
   struct Motion {
@@ -65,6 +69,17 @@ private:
     Motion* parent = nullptr;
     double cost = 0.0;
   };
+  /// Validity and the highest cost along the edge a→b, sampled at motion_step (the endpoint
+  /// included). `t_peak` is the fraction of the edge where the highest cost occurs.
+  struct EdgeProfile {
+    bool valid = false;
+    double end_cost = 0.0;
+    double peak = 0.0;
+    double t_peak = 1.0;
+  };
+  EdgeProfile profile(const ob::State* a, const ob::State* b, double cost_a) const;
+  /// Transition test of an edge: the climb to its highest cost over the distance to that point.
+  bool edge_transition(double cost_a, const EdgeProfile& e, double distance);
   Motion* add_motion(const ob::State* s, Motion* parent, double cost);
   bool transition_test(double c_parent, double c_child, double distance);
   bool min_expand_control(double rand_distance);

@@ -5,6 +5,7 @@
 
 #include "pliant/core/error.h"
 #include "pliant/core/mesh_io.h"
+#include "pliant/core/text.h"
 #include "pliant/core/voxelize.h"
 #include "pliant/sim_validator/tet_mesh.h"
 
@@ -182,6 +183,13 @@ class Scene {
 public:
   Scene(const core::World& world, const ReplayConfig& cfg, ReplayResult& info) : world_(world), cfg_(cfg) {
     res_ = world.grid->spec().resolution;
+    density_ = cfg.density;
+    if (density_ <= 0.0) {
+      const double e = cfg.young_modulus, nu = cfg.poisson_ratio;
+      const double p_modulus = e * (1.0 - nu) / ((1.0 + nu) * (1.0 - 2.0 * nu));  // λ + 2μ
+      density_ = p_modulus * (cfg.time_step / res_) * (cfg.time_step / res_);
+    }
+    info.density = density_;
     soft_.reserve(world.config.environment.size() + 1);  // SoftInfo addresses stay valid
     build_world();
     build_environment(info);
@@ -407,7 +415,7 @@ private:
       const double v = tet_volume(s.mesh, t, s.mesh.nodes);
       s.rest_volume.push_back(v);
       s.total_rest_volume += v;
-      for (int n : s.mesh.tets[t]) mass[std::size_t(n)] += btScalar(0.25 * cfg_.density * v);
+      for (int n : s.mesh.tets[t]) mass[std::size_t(n)] += btScalar(0.25 * density_ * v);
     }
     auto* b = new btSoftBody(&wi, int(x.size()), x.data(), mass.data());
     std::set<std::pair<int, int>> links;
@@ -437,7 +445,7 @@ private:
       b->initializeDmInverse();
       b->m_tetraScratches.resize(b->m_tetras.size());
       b->m_tetraScratchesTn.resize(b->m_tetras.size());
-      b->m_cfg.collisions = btSoftBody::fCollision::SDF_RD | btSoftBody::fCollision::VF_DD;
+      b->m_cfg.collisions = btSoftBody::fCollision::SDF_RD | btSoftBody::fCollision::SDF_RDN | btSoftBody::fCollision::VF_DD;
       b->initializeFaceTree();
       fem_->addSoftBody(b, group, mask);
       const double e = cfg_.young_modulus, nu = cfg_.poisson_ratio;
@@ -669,7 +677,8 @@ private:
         if (!s.robot && s.pinned[std::size_t(i)]) continue;
         const Eigen::Vector3d p = ei(s.body->m_nodes[i].m_x);
         for (const auto& [shape, t] : rigid_shapes_) depth = std::max(depth, rigid_depth(p, shape, t));
-        if (!s.robot && robot_rigid_shape_) depth = std::max(depth, rigid_depth(p, robot_rigid_shape_, robot_body_->getWorldTransform()));
+        if (!s.robot && robot_rigid_shape_)
+          depth = std::max(depth, rigid_depth(p, robot_rigid_shape_, robot_body_->getWorldTransform()));
       }
     }
     if (robot_soft_) {
@@ -717,6 +726,7 @@ private:
   const core::World& world_;
   const ReplayConfig& cfg_;
   double res_ = 0.0;
+  double density_ = 0.0;
   std::unique_ptr<btSoftBodyRigidBodyCollisionConfiguration> collision_config_;
   std::unique_ptr<btCollisionDispatcher> dispatcher_;
   std::unique_ptr<btDbvtBroadphase> broadphase_;
@@ -792,7 +802,7 @@ void validate_config(const ReplayConfig& c) {
   check(in(c.young_modulus, 1e-3, 1e12), "young_modulus", "must be in [0.001, 1e12] Pa, got " + num(c.young_modulus));
   check(in(c.poisson_ratio, 0.0, 0.499), "poisson_ratio", "must be in [0, 0.499], got " + num(c.poisson_ratio));
   check(in(c.angular_speed, 0.0, 1e3), "angular_speed", "must be in [0, 1000] rad/s, got " + num(c.angular_speed));
-  check(in(c.density, 1e-3, 1e5), "density", "must be in [0.001, 1e5] kg/m^3, got " + num(c.density));
+  check(in(c.density, 0.0, 1e7), "density", "must be in [0, 1e7] kg/m^3 (0 = automatic), got " + num(c.density));
   check(in(c.damping, 0.0, 10.0), "damping", "must be in [0, 10], got " + num(c.damping));
   check(in(c.friction, 0.0, 1.0), "friction", "must be in [0, 1], got " + num(c.friction));
   check(in(c.margin, 1e-3, 2.0), "margin", "must be in [0.001, 2] voxels, got " + num(c.margin));
@@ -803,6 +813,76 @@ void validate_config(const ReplayConfig& c) {
   check(in(c.divergence_distance, 1e-3, 1e6), "divergence_distance", "must be in [0.001, 1e6] m, got " + num(c.divergence_distance));
   check(in(c.max_sim_time, 1e-3, 1e6), "max_sim_time", "must be in [0.001, 1e6] s, got " + num(c.max_sim_time));
   check(c.max_tets >= 6 && c.max_tets <= 50000000, "max_tets", "must be in [6, 5e7], got " + std::to_string(c.max_tets));
+}
+
+namespace {
+struct SettingRef {
+  const char* name;
+  double ReplayConfig::*d;
+  int ReplayConfig::*i;
+  std::size_t ReplayConfig::*z;
+};
+const std::vector<SettingRef>& setting_table() {
+  static const std::vector<SettingRef> t = {
+      {"time_step", &ReplayConfig::time_step, nullptr, nullptr},
+      {"substeps", nullptr, &ReplayConfig::substeps, nullptr},
+      {"speed", &ReplayConfig::speed, nullptr, nullptr},
+      {"young_modulus", &ReplayConfig::young_modulus, nullptr, nullptr},
+      {"poisson_ratio", &ReplayConfig::poisson_ratio, nullptr, nullptr},
+      {"angular_speed", &ReplayConfig::angular_speed, nullptr, nullptr},
+      {"density", &ReplayConfig::density, nullptr, nullptr},
+      {"damping", &ReplayConfig::damping, nullptr, nullptr},
+      {"friction", &ReplayConfig::friction, nullptr, nullptr},
+      {"margin", &ReplayConfig::margin, nullptr, nullptr},
+      {"gravity", &ReplayConfig::gravity, nullptr, nullptr},
+      {"settle_time", &ReplayConfig::settle_time, nullptr, nullptr},
+      {"settle_speed", &ReplayConfig::settle_speed, nullptr, nullptr},
+      {"divergence_speed", &ReplayConfig::divergence_speed, nullptr, nullptr},
+      {"divergence_distance", &ReplayConfig::divergence_distance, nullptr, nullptr},
+      {"max_sim_time", &ReplayConfig::max_sim_time, nullptr, nullptr},
+      {"max_tets", nullptr, nullptr, &ReplayConfig::max_tets},
+  };
+  return t;
+}
+}  // namespace
+
+std::vector<std::string> setting_names() {
+  std::vector<std::string> n = {"world", "implicit"};
+  for (const auto& s : setting_table()) n.push_back(s.name);
+  return n;
+}
+
+void apply_setting(ReplayConfig& c, const std::string& key, const std::string& value) {
+  if (key == "world") {
+    c.world = world_kind_from_string(value);
+    return;
+  }
+  if (key == "implicit") {
+    if (value == "true" || value == "1") c.implicit = true;
+    else if (value == "false" || value == "0") c.implicit = false;
+    else throw Error(format_error("validation", key, "expected true or false, got '" + value + "'"));
+    return;
+  }
+  for (const auto& s : setting_table()) {
+    if (key != s.name) continue;
+    if (s.d) {
+      double v = 0;
+      if (!core::parse_double(value, v) || !std::isfinite(v))
+        throw Error(format_error("validation", key, "'" + value + "' is not a finite number"));
+      c.*(s.d) = v;
+    } else {
+      long long v = 0;
+      if (!core::parse_int(value, v) || v < 0 || v > 100000000)
+        throw Error(format_error("validation", key, "'" + value + "' is not an integer in [0, 1e8]"));
+      if (s.i) c.*(s.i) = int(v);
+      else c.*(s.z) = std::size_t(v);
+    }
+    validate_config(c);
+    return;
+  }
+  std::string known;
+  for (const auto& n : setting_names()) known += (known.empty() ? "" : ", ") + n;
+  throw Error(format_error("validation", key, "unknown setting (known: " + known + ")"));
 }
 
 ReplayResult replay(const core::World& world, const core::TrajectoryFile& traj, const ReplayConfig& cfg,

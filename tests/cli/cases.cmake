@@ -57,5 +57,12 @@ add_test(NAME cli.inspect_default COMMAND pliant inspect ${PROJECT_SOURCE_DIR}/c
 set_tests_properties(cli.inspect_default PROPERTIES PASS_REGULAR_EXPRESSION "grid +30 x 60 x 30 = 54000 voxels")
 add_test(NAME cli.sweep_outputs COMMAND ${CMAKE_COMMAND} -DPLIANT=$<TARGET_FILE:pliant> -DWORK=${_work}
   -DSCENARIO=${PROJECT_SOURCE_DIR}/configs/triple_wall.yaml -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_outputs.cmake)
+add_test(NAME cli.bench_sampling_outputs COMMAND ${CMAKE_COMMAND} -DPLIANT=$<TARGET_FILE:pliant> -DWORK=${_work}
+  -DSCENARIO=${PROJECT_SOURCE_DIR}/configs/wall_6dof.yaml -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_sampling.cmake)
+pliant_cli_error(bench_only_unknown "--only: rrt_star: no planner selected"
+  ARGS bench sampling ${PROJECT_SOURCE_DIR}/configs/wall_6dof.yaml --only rrt_star)
+pliant_cli_error(bench_runs_zero "--runs: 0: must be at least 1" ARGS bench sampling ${PROJECT_SOURCE_DIR}/configs/wall_6dof.yaml --runs 0)
+pliant_cli_error(trrt_bad_param "trrt: gradient_step: unknown parameter"
+  ARGS plan ${PROJECT_SOURCE_DIR}/configs/wall_6dof.yaml --planner trrt --set gradient_step=0.1)
 add_test(NAME cli.planners COMMAND pliant planners)
 set_tests_properties(cli.planners PROPERTIES PASS_REGULAR_EXPRESSION "direct .*\n +step +double")

@@ -121,6 +121,7 @@ int run_bench_sampling(const SamplingBenchOptions& o) {
   if (!o.output.empty()) req.ompl_log = o.output + ".log";
   for (const auto& [planner, nfail] : std::vector<std::pair<std::string, int>>{
            {"trrt", 10}, {"trrt", 20}, {"gradient_trrt", 10}, {"gradient_trrt", 20}, {"ompl_trrt", 0}}) {
+    if (!o.only.empty() && std::find(o.only.begin(), o.only.end(), planner) == o.only.end()) continue;
     planners::SamplingBenchConfig c;
     c.planner = planner;
     c.params = sets;
@@ -135,6 +136,8 @@ int run_bench_sampling(const SamplingBenchOptions& o) {
   req.progress = [](const std::string& label, unsigned run, bool solved, double t) {
     std::fprintf(stderr, "%-26s run %3u  %s  %.3f s\n", label.c_str(), run, solved ? "solved" : "FAILED", t);
   };
+  if (req.configs.empty())
+    throw Error(format_error("--only", o.only.empty() ? "" : o.only.front(), "no planner selected (trrt, gradient_trrt, ompl_trrt)"));
   const auto runs = planners::run_sampling_bench(req);
 
   std::ostringstream md, csv;

@@ -51,6 +51,7 @@ struct SamplingBenchOptions {
   double time_limit = 60.0;
   std::vector<std::string> sets;   ///< applied to every configuration
   std::string output;              ///< prefix: PREFIX.md, PREFIX.csv, PREFIX.log (OMPL)
+  std::vector<std::string> only;   ///< run only these planners (trrt, gradient_trrt, ompl_trrt)
 };
 
 int run_inspect(const InspectOptions& o);

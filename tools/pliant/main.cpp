@@ -77,6 +77,7 @@ int main(int argc, char** argv) {
   bench_sampling->add_option("--time-limit", sbo.time_limit, "seconds per run (default 60)");
   bench_sampling->add_option("--set", sbo.sets, "parameter key=value for every configuration (repeatable)");
   bench_sampling->add_option("--variant", sbo.variant, "apply one of the scenario's variants");
+  bench_sampling->add_option("--only", sbo.only, "run only these planners (trrt, gradient_trrt, ompl_trrt)");
   bench_sampling->add_option("-o,--output", sbo.output, "prefix: writes PREFIX.md, PREFIX.csv and PREFIX.log (OMPL log)");
 
   try {

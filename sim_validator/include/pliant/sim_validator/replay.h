@@ -35,7 +35,9 @@ struct ReplayConfig {
   double poisson_ratio = 0.3;       ///< [0, 0.499]
 
   double angular_speed = 0.0;       ///< rad/s; 0 = speed / robot radius
-  double density = 100.0;           ///< kg/m³ of every soft body
+  /// kg/m³ of every soft body; 0 = automatic mass scaling, ρ = (λ + 2μ)·(time_step / voxel)², the
+  /// lightest density at which explicit FEM steps stay stable (towing is quasi-static).
+  double density = 0.0;
   double damping = 0.05;            ///< Neo-Hookean (Rayleigh) damping coefficient
   double friction = 0.5;            ///< soft-body dynamic friction [0, 1]
   double margin = 0.25;             ///< soft collision margin, in voxels (toolchain: voxel scale)
@@ -53,6 +55,12 @@ struct ReplayConfig {
 ReplayConfig config_from_scenario(const core::ScenarioConfig& scenario);
 /// @brief @throws core::Error naming the field when a value is out of range or not finite.
 void validate_config(const ReplayConfig& config);
+/// @brief Set one field by name from text ("world", "time_step", …, "implicit" = true|false), as given
+/// by `--set key=value` or a request's settings map. @throws core::Error for an unknown key or a value
+/// that is not a number / out of range (the message names the key and lists the known ones).
+void apply_setting(ReplayConfig& config, const std::string& key, const std::string& value);
+/// @brief Names accepted by apply_setting, in declaration order.
+std::vector<std::string> setting_names();
 
 /// @brief Measures taken when the tow reaches a waypoint.
 struct WaypointMeasure {
@@ -126,6 +134,7 @@ struct ReplayResult {
   std::size_t env_nodes = 0;
   std::size_t env_pinned_nodes = 0;
   double env_rest_volume_m3 = 0.0;
+  double density = 0.0;                ///< kg/m³ used (after automatic mass scaling)
   int bullet_version = 0;              ///< BT_BULLET_VERSION, e.g. 324
 };
 

@@ -1,0 +1,54 @@
+// main.cpp — the `pliant-validator` program: `replay` (one shot) and `serve` (gRPC service).
+// CLI11 is compiled in this translation unit only. Every failure prints one line
+// "pliant-validator: error: ..." and exits non-zero (1 bad input, 2 bad command line, 3 not ok).
+#include "replay_command.h"
+
+#include "pliant/core/error.h"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <string>
+
+namespace {
+std::string one_line(std::string s) {
+  for (char& c : s)
+    if (c == '\n' || c == '\r') c = ' ';
+  while (!s.empty() && s.back() == ' ') s.pop_back();
+  return s;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace pliant::sim_validator::tools;
+  CLI::App app{"pliant-validator — replay planned trajectories in a Bullet soft-body simulation"};
+  app.require_subcommand(1);
+
+  ReplayOptions ro;
+  auto* rep = app.add_subcommand("replay", "replay one trajectory and write the validation result JSON");
+  rep->add_option("scenario", ro.scenario, "scenario YAML the trajectory was planned in")->required();
+  rep->add_option("trajectory", ro.trajectory, "trajectory JSON (pliant plan -o)")->required();
+  rep->add_option("-o,--output", ro.output, "validation result JSON to write");
+  rep->add_option("--variant", ro.variant, "scenario variant the trajectory was planned with");
+  rep->add_option("--set", ro.sets, "validation setting key=value (repeatable; see docs/protocol.md)");
+  rep->add_flag("-q,--quiet", ro.quiet, "no progress on stderr");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "pliant-validator: error: %s (see pliant-validator --help)\n", one_line(e.what()).c_str());
+    return 2;
+  }
+  try {
+    if (*rep) return run_replay(ro);
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "pliant-validator: error: out of memory\n");
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pliant-validator: error: %s\n", one_line(e.what()).c_str());
+    return 1;
+  }
+  return 0;
+}

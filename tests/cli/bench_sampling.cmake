@@ -1,0 +1,22 @@
+# bench_sampling.cmake — `pliant bench sampling` writes a Markdown table, a CSV row per run and an
+# OMPL benchmark log.
+file(REMOVE ${WORK}/bs.md ${WORK}/bs.csv ${WORK}/bs.log)
+execute_process(COMMAND ${PLIANT} bench sampling ${SCENARIO} --runs 2 --time-limit 30 --only gradient_trrt ompl_trrt
+                        -o ${WORK}/bs RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "bench failed (${rc}): ${err}")
+endif()
+file(STRINGS ${WORK}/bs.csv rows)
+list(LENGTH rows n)
+if(NOT n EQUAL 7)  # header + 3 configurations x 2 runs (gradient_trrt at nFailMax 10 and 20, ompl_trrt)
+  message(FATAL_ERROR "expected 7 CSV rows, got ${n}: ${rows}")
+endif()
+file(READ ${WORK}/bs.md md)
+if(NOT md MATCHES "gradient_trrt nFailMax=20 \\| 2/2" OR NOT md MATCHES "ompl_trrt \\| 2/2")
+  message(FATAL_ERROR "unexpected table:\n${md}")
+endif()
+file(READ ${WORK}/bs.log log)
+if(NOT log MATCHES "OMPL version" OR NOT log MATCHES "cost integral REAL")
+  message(FATAL_ERROR "not an OMPL benchmark log with the cost column:\n${log}")
+endif()
+message(STATUS "${out}")
