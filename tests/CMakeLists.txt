@@ -27,6 +27,7 @@ target_compile_options(pliant_sim_validator_tests PRIVATE ${PLIANT_WARNINGS})
 target_compile_definitions(pliant_sim_validator_tests PRIVATE
   PLIANT_SIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/sim_validator/data" PLIANT_SOURCE_ROOT="${PLIANT_SOURCE_ROOT}")
 gtest_discover_tests(pliant_sim_validator_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+include(${CMAKE_CURRENT_SOURCE_DIR}/sim_validator/cli.cmake)
 
 # CLI behaviour: every bad input gives one error line and a non-zero exit (tests/cli/cases.cmake).
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli/cases.cmake)

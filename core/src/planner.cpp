@@ -33,7 +33,7 @@ PlanStatus plan_status_from_string(const std::string& s) {
 namespace {
 std::string fmt_double(double v) {
   std::ostringstream os;
-  os.precision(17);
+  os.precision(15);
   os << v;
   return os.str();
 }

@@ -12,6 +12,7 @@
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/goals/GoalState.h>
+#include <ompl/base/spaces/SE3StateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/planners/rrt/TRRT.h>
 #include <ompl/util/Console.h>
@@ -41,6 +42,7 @@ ob::PlannerPtr build_planner(const std::string& kind, const std::shared_ptr<Cost
   if (kind == "ompl_trrt") {
     auto t = std::make_shared<SeededOmplTRRT>(cs->si);
     if (p.range > 0) t->setRange(p.range);
+    else t->setRange(10.0 * cs->world->grid->spec().resolution);  // same default extension as ours
     t->setGoalBias(p.goal_bias);
     t->setInitTemperature(p.init_temperature);
     t->setTempChangeFactor(p.temp_change_factor);
@@ -144,15 +146,35 @@ class SamplingPlanner : public Planner {
 public:
   explicit SamplingPlanner(const std::string& name) : Planner(name), kind_(name) {
     auto& p = p_;
-    params_.declare_double("range", &p.range, 0.0, 0.0, 10.0, "max extension, metres of robot-point motion; 0 = 10 voxels");
-    params_.declare_double("goal_bias", &p.goal_bias, 0.05, 0.0, 1.0, "probability of sampling the goal");
-    params_.declare_double("init_temperature", &p.init_temperature, 1e-6, 1e-12, 1e12, "initial temperature T");
-    params_.declare_double("temp_change_factor", &p.temp_change_factor, 2.0, 1.0, 100.0, "temperature factor alpha");
-    params_.declare_double("frontier_threshold", &p.frontier_threshold, 0.0, 0.0, 10.0,
-                           "extensions shorter than this are refinements; 0 = range/2");
-    params_.declare_double("frontier_node_ratio", &p.frontier_node_ratio, 0.1, 0.0, 1.0,
+    // trrt / gradient_trrt defaults were tuned on configs/wall_6dof.yaml (docs/benchmarks.md): a slow
+    // temperature rise (alpha = 1.1) and no goal bias let the tree explore at low temperature and take
+    // the cheaper passage. ompl_trrt keeps OMPL's own defaults, read from an OMPL TRRT instance.
+    double d_range = 0, d_goal_bias = 0.0, d_init_t = 1e-6, d_alpha = 1.1, d_frontier = 0, d_ratio = 0.1,
+           d_cost_threshold = 1e30;
+    if (kind_ == "ompl_trrt") {
+      auto space = std::make_shared<ob::SE3StateSpace>();
+      ob::RealVectorBounds b(3);
+      b.setLow(0.0);
+      b.setHigh(1.0);
+      space->setBounds(b);
+      og::TRRT defaults(std::make_shared<ob::SpaceInformation>(space));
+      d_goal_bias = defaults.getGoalBias();
+      d_init_t = defaults.getInitTemperature();
+      d_alpha = defaults.getTempChangeFactor();
+      d_ratio = defaults.getFrontierNodeRatio();
+      d_cost_threshold = std::min(1e30, defaults.getCostThreshold());
+    }
+    params_.declare_double("range", &p.range, d_range, 0.0, 10.0, "max extension, metres of robot-point motion; 0 = 10 voxels");
+    params_.declare_double("goal_bias", &p.goal_bias, d_goal_bias, 0.0, 1.0, "probability of sampling the goal");
+    params_.declare_double("init_temperature", &p.init_temperature, d_init_t, 1e-12, 1e12, "initial temperature T");
+    params_.declare_double("temp_change_factor", &p.temp_change_factor, d_alpha, kind_ == "ompl_trrt" ? 0.0 : 1.0, 100.0,
+                           kind_ == "ompl_trrt" ? "OMPL's temperature change factor" : "temperature factor alpha");
+    params_.declare_double("frontier_threshold", &p.frontier_threshold, d_frontier, 0.0, 10.0,
+                           "extensions shorter than this are refinements; 0 = range/2 (OMPL: its own default)");
+    params_.declare_double("frontier_node_ratio", &p.frontier_node_ratio, d_ratio, 0.0, 1.0,
                            "max share of refinement extensions");
-    params_.declare_double("cost_threshold", &p.cost_threshold, 1e30, 0.0, 1e30, "states costlier than this are rejected");
+    params_.declare_double("cost_threshold", &p.cost_threshold, d_cost_threshold, 0.0, 1e30,
+                           "states costlier than this are rejected");
     params_.declare_int("max_iterations", &p.max_iterations, 0, 0, 1LL << 40, "iteration limit; 0 = none");
     params_.declare_int("smooth", &p.smooth, 0, 0, 100000,
                         "cost-aware shortcut attempts after solving (never raise the cost integral)");

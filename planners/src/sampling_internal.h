@@ -15,7 +15,7 @@ namespace pliant::planners::detail {
 
 /// Parameters of trrt / gradient_trrt / ompl_trrt (defaults as declared in sampling.cpp).
 struct SamplingParams {
-  double range = 0, goal_bias = 0.05, init_temperature = 1e-6, temp_change_factor = 2.0;
+  double range = 0, goal_bias = 0.0, init_temperature = 1e-6, temp_change_factor = 1.1;
   double frontier_threshold = 0, frontier_node_ratio = 0.1, cost_threshold = 1e30, k_constant = 0;
   double motion_step = 0, gradient_step = 0;
   long long max_iterations = 0, smooth = 0, max_states_failed = 10, gradient_max_steps = 20;

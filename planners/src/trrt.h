@@ -50,9 +50,9 @@ public:
 
   // parameters (declared with OMPL's declareParam in the constructor)
   double range = 0.0;                 ///< max extension (metres of robot-point motion); 0 = 10 voxels
-  double goal_bias = 0.05;
+  double goal_bias = 0.0;
   double max_states_failed = 10;      ///< nFailMax
-  double temp_change_factor = 2.0;    ///< α
+  double temp_change_factor = 1.1;    ///< α
   double init_temperature = 1e-6;
   double frontier_threshold = 0.0;    ///< δ; 0 = range / 2
   double frontier_node_ratio = 0.1;   ///< ρ

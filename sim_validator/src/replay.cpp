@@ -751,6 +751,18 @@ private:
   Eigen::Vector3d bounds_min_, bounds_max_;
 };
 
+// Bullet's inline btSoftBody::applyRepulsionForce shuffles soft-soft contacts with a file-static LCG
+// `seed` (btSoftBody.h) that survives from one world to the next, so a second soft-on-soft replay in
+// the same process would differ from the first. Taking the function's address emits it here; the
+// library's calls bind to this copy (its symbol is weak and exported), which uses this translation
+// unit's `seed`, reset at the start of every replay.
+constexpr unsigned long kBulletSeed = 243703;
+void reset_bullet_seed() {
+  static void (btSoftBody::*volatile emit)(btScalar, bool) = &btSoftBody::applyRepulsionForce;
+  (void)emit;
+  seed = kBulletSeed;
+}
+
 void check(bool ok, const std::string& field, const std::string& what) {
   if (!ok) throw Error(format_error("validation", field, what));
 }
@@ -914,6 +926,7 @@ ReplayResult replay(const core::World& world, const core::TrajectoryFile& traj, 
   const Schedule sched = make_schedule(traj.waypoints, cfg, radius);
   const std::size_t settle_steps = std::size_t(std::ceil(cfg.settle_time / cfg.time_step - 1e-9));
 
+  reset_bullet_seed();
   Scene scene(world, cfg, out);
   scene.place_robot(sched.at(0));
 

@@ -13,13 +13,13 @@ namespace pliant::sim_validator::tools {
 
 int run_replay(const ReplayOptions& o) {
   const core::ScenarioConfig sc = core::load_scenario(o.scenario, o.variant);
-  const core::TrajectoryFile traj = core::read_trajectory(o.trajectory);
   ReplayConfig cfg = config_from_scenario(sc);
   for (const std::string& kv : o.sets) {
     const auto eq = kv.find('=');
     if (eq == std::string::npos) throw core::Error(core::format_error("--set", kv, "expected key=value"));
     apply_setting(cfg, kv.substr(0, eq), kv.substr(eq + 1));
   }
+  const core::TrajectoryFile traj = core::read_trajectory(o.trajectory);
   const auto world = core::build_world(sc);
   int last_percent = -1;
   const ProgressCallback progress = [&](const ReplayProgress& p) {

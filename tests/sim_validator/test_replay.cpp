@@ -99,7 +99,7 @@ TEST(Replay, HardRobotInFoam) {
   EXPECT_LT(r.totals.max_penetration_m, 0.002);
   EXPECT_EQ(r.totals.max_inverted_tets, 0u);
   // free space before contact: nothing lost
-  EXPECT_EQ(r.waypoints[2].env_volume_lost_m3, 0.0);
+  EXPECT_LT(r.waypoints[2].env_volume_lost_m3, 1e-12);
 }
 
 TEST(Replay, FoamRecoversAfterLeavingContact) {

@@ -1,0 +1,30 @@
+# cli.cmake — `pliant-validator replay`: bad input gives one error line and a non-zero exit; a
+# planned trajectory replays to a result file.
+set(_sim_data ${CMAKE_CURRENT_SOURCE_DIR}/sim_validator/data)
+set(_sim_work ${CMAKE_CURRENT_BINARY_DIR}/sim_cli_work)
+file(MAKE_DIRECTORY ${_sim_work})
+function(pliant_validator_error name regex)
+  cmake_parse_arguments(A "" "KEEP" "ARGS" ${ARGN})
+  string(REPLACE ";" "|" joined "${A_ARGS}")
+  add_test(NAME validator_cli.${name}
+    COMMAND ${CMAKE_COMMAND} -DPLIANT=$<TARGET_FILE:pliant-validator> "-DARGS=${joined}" "-DREGEX=${regex}"
+            -DKEEP=${A_KEEP} -DWORKDIR=${_sim_work} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_error.cmake)
+endfunction()
+
+pliant_validator_error(missing_scenario "nope\\.yaml: file not found" ARGS replay ${_sim_data}/nope.yaml ${_sim_data}/nope.json)
+pliant_validator_error(missing_trajectory "nope\\.json" ARGS replay ${_sim_data}/foam.yaml ${_sim_data}/nope.json)
+pliant_validator_error(bad_setting "validation: speeed: unknown setting \\(known: world, implicit"
+  ARGS replay ${_sim_data}/foam.yaml ${_sim_data}/nope.json --set speeed=1)
+pliant_validator_error(unknown_subcommand "pliant-validator: error: .*see pliant-validator --help" ARGS frobnicate)
+
+# a trajectory planned in another scenario is refused, and the output file is left alone
+add_test(NAME validator_cli.plan_free_space
+  COMMAND pliant plan ${_sim_data}/free_space.yaml --planner direct -o ${_sim_work}/free_traj.json)
+pliant_validator_error(other_scenario "scenario\\.sha256: trajectory was planned for another scenario \\('sim_free_space'"
+  ARGS replay ${_sim_data}/foam.yaml ${_sim_work}/free_traj.json -o ${_sim_work}/keep.json KEEP ${_sim_work}/keep.json)
+set_tests_properties(validator_cli.other_scenario PROPERTIES DEPENDS validator_cli.plan_free_space)
+
+add_test(NAME validator_cli.replay_planned
+  COMMAND ${CMAKE_COMMAND} -DPLIANT=$<TARGET_FILE:pliant> -DVALIDATOR=$<TARGET_FILE:pliant-validator>
+          -DSCENARIO=${_sim_data}/foam.yaml -DWORK=${_sim_work}/replay_planned
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/sim_validator/replay_cli.cmake)

@@ -1,0 +1,26 @@
+# replay_cli.cmake — plan with `pliant plan` and replay the trajectory with `pliant-validator replay`;
+# the result JSON must exist, be a validation result with status ok and one entry per waypoint.
+file(MAKE_DIRECTORY ${WORK})
+execute_process(COMMAND ${PLIANT} plan ${SCENARIO} --planner direct -o ${WORK}/traj.json RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "pliant plan failed (${rc}): ${err}")
+endif()
+file(REMOVE ${WORK}/result.json)
+execute_process(COMMAND ${VALIDATOR} replay ${SCENARIO} ${WORK}/traj.json -q -o ${WORK}/result.json
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "pliant-validator replay failed (${rc}): ${out} ${err}")
+endif()
+file(READ ${WORK}/result.json result)
+file(READ ${WORK}/traj.json traj)
+string(JSON status GET "${result}" status)
+string(JSON format GET "${result}" format)
+string(JSON n_result LENGTH "${result}" waypoints)
+string(JSON n_traj LENGTH "${traj}" waypoints)
+string(JSON sha_result GET "${result}" scenario sha256)
+string(JSON sha_traj GET "${traj}" scenario sha256)
+if(NOT status STREQUAL "ok" OR NOT format STREQUAL "pliant.validation" OR NOT n_result EQUAL n_traj
+   OR NOT sha_result STREQUAL sha_traj)
+  message(FATAL_ERROR "unexpected result: status=${status} format=${format} waypoints=${n_result}/${n_traj}")
+endif()
+message(STATUS "${out}")
