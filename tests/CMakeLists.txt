@@ -13,7 +13,9 @@ gtest_discover_tests(pliant_core_tests DISCOVERY_TIMEOUT 60)
 
 file(GLOB PLIANT_PLANNER_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/planners/*.cpp)
 add_executable(pliant_planner_tests ${PLIANT_PLANNER_TEST_SOURCES})
-target_link_libraries(pliant_planner_tests PRIVATE pliant::planners pliant::sim_validator GTest::gtest_main)
+target_link_libraries(pliant_planner_tests PRIVATE pliant::planners pliant::sim_validator GTest::gtest_main ${OMPL_LIBRARIES})
+# white-box tests of the OMPL planners include planners/src headers
+target_include_directories(pliant_planner_tests SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 target_compile_options(pliant_planner_tests PRIVATE ${PLIANT_WARNINGS})
 target_compile_definitions(pliant_planner_tests PRIVATE
   PLIANT_TEST_DATA="${PLIANT_TEST_DATA}" PLIANT_SOURCE_ROOT="${PLIANT_SOURCE_ROOT}")

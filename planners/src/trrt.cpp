@@ -58,7 +58,10 @@ void TRRT::setup() {
 void TRRT::getPlannerData(ob::PlannerData& data) const {
   Planner::getPlannerData(data);
   for (const Motion& m : motions_) {
-    if (m.parent) data.addEdge(ob::PlannerDataVertex(m.parent->state), ob::PlannerDataVertex(m.state));
+    // edge cost = change in cost between a node and its parent (as in the paper)
+    if (m.parent)
+      data.addEdge(ob::PlannerDataVertex(m.parent->state), ob::PlannerDataVertex(m.state), ob::PlannerDataEdge(),
+                   ob::Cost(m.cost - m.parent->cost));
     else data.addStartVertex(ob::PlannerDataVertex(m.state));
   }
 }

@@ -2,6 +2,7 @@
 // CLI11 is compiled in this translation unit only. Every failure prints one line
 // "pliant-validator: error: ..." and exits non-zero (1 bad input, 2 bad command line, 3 not ok).
 #include "replay_command.h"
+#include "serve.h"
 
 #include "pliant/core/error.h"
 
@@ -32,6 +33,17 @@ int main(int argc, char** argv) {
   rep->add_option("--variant", ro.variant, "scenario variant the trajectory was planned with");
   rep->add_option("--set", ro.sets, "validation setting key=value (repeatable; see docs/protocol.md)");
   rep->add_flag("-q,--quiet", ro.quiet, "no progress on stderr");
+  rep->add_option("--progress-fd", ro.progress_fd, "write progress lines to this file descriptor (used by serve)");
+
+  ServeOptions so;
+  auto* srv = app.add_subcommand("serve", "run the gRPC validation service (docs/protocol.md) until SIGTERM");
+  srv->add_option("--listen", so.listen, "HOST:PORT to listen on (port 0 = any free port; default 127.0.0.1:50051)");
+  srv->add_option("--workers", so.workers, "replays at once; more requests wait in a queue (default 2)");
+  srv->add_option("--asset-root", so.asset_root, "scenario, mesh and trajectory paths must lie inside this folder")
+      ->required();
+  srv->add_option("--max-request-mb", so.max_request_mb, "larger requests get INVALID_ARGUMENT (default 16)");
+  srv->add_option("--max-request-seconds", so.max_request_seconds, "wall-time limit per request (default 600)");
+  srv->add_option("--drain-seconds", so.drain_seconds, "on SIGTERM, time given to running requests (default 30)");
 
   try {
     app.parse(argc, argv);
@@ -43,6 +55,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (*rep) return run_replay(ro);
+    if (*srv) return run_serve(so);
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "pliant-validator: error: out of memory\n");
     return 1;

@@ -7,6 +7,8 @@
 #include "pliant/core/trajectory.h"
 #include "pliant/sim_validator/replay.h"
 
+#include <unistd.h>
+
 #include <cstdio>
 
 namespace pliant::sim_validator::tools {
@@ -23,6 +25,12 @@ int run_replay(const ReplayOptions& o) {
   const auto world = core::build_world(sc);
   int last_percent = -1;
   const ProgressCallback progress = [&](const ReplayProgress& p) {
+    if (o.progress_fd >= 0) {
+      char line[160];
+      const int n = std::snprintf(line, sizeof line, "%zu %zu %.6f %zu %zu %s\n", p.step, p.total_steps, p.sim_time,
+                                  p.waypoint, p.waypoints, p.phase);
+      if (n > 0 && write(o.progress_fd, line, std::size_t(n)) < 0) return false;  // reader gone: stop
+    }
     if (o.quiet || p.total_steps == 0) return true;
     const int percent = int(100.0 * double(p.step) / double(p.total_steps));
     if (percent / 10 != last_percent / 10) {

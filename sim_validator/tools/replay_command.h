@@ -14,6 +14,7 @@ struct ReplayOptions {
   std::string variant;             ///< scenario variant the trajectory was planned with
   std::vector<std::string> sets;   ///< key=value overrides of the validation settings
   bool quiet = false;
+  int progress_fd = -1;             ///< write "step total sim_time waypoint waypoints phase" lines here
 };
 
 /// @brief Run the replay; returns the exit status (0 ok, 3 diverged or cancelled).

@@ -6,6 +6,11 @@
 #include "pliant/core/trajectory.h"
 #include "pliant/planners/register.h"
 
+#include "../../planners/src/trrt.h"
+
+#include <ompl/base/PlannerData.h>
+#include <ompl/base/ProblemDefinition.h>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -207,4 +212,40 @@ TEST(SamplingPlannersParams, NFailMaxOnlyWhereItExists) {
   EXPECT_THROW(create_planner("ompl_trrt", {{"max_states_failed", "20"}}), Error);  // OMPL 1.5 has none
   EXPECT_THROW(create_planner("trrt", {{"gradient_step", "0.01"}}), Error);
   EXPECT_THROW(create_planner("trrt", {{"goal_bias", "1.5"}}), Error);
+}
+
+TEST(SamplingPlannersTree, PlannerDataEdgesCarryTheCostChange) {
+  // the tree as OMPL PlannerData: every edge weight is cost(child) - cost(parent), as in the paper
+  auto w = wall(false);
+  auto cs = planners::detail::make_cost_space(*w, 1, 0.0);
+  auto planner = std::make_shared<planners::detail::TRRT>(cs, false);
+  planner->setSeed(5);
+  auto pdef = std::make_shared<ompl::base::ProblemDefinition>(cs->si);
+  ompl::base::ScopedState<> start(cs->si->getStateSpace()), goal(cs->si->getStateSpace());
+  planners::detail::from_pose(start.get(), w->config.start);
+  planners::detail::from_pose(goal.get(), w->config.goal);
+  pdef->setStartAndGoalStates(start, goal, 1e-9);
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+  ASSERT_EQ(planner->solve(ompl::base::timedPlannerTerminationCondition(60.0)), ompl::base::PlannerStatus::EXACT_SOLUTION);
+  ompl::base::PlannerData data(cs->si);
+  planner->getPlannerData(data);
+  ASSERT_GT(data.numEdges(), 2u);
+  std::size_t checked = 0, uphill = 0;
+  for (unsigned v = 0; v < data.numVertices(); ++v) {
+    std::vector<unsigned> out;
+    data.getEdges(v, out);
+    for (unsigned u : out) {
+      ompl::base::Cost weight;
+      ASSERT_TRUE(data.getEdgeWeight(v, u, &weight));
+      const double expected = planners::detail::state_cost(*cs, data.getVertex(u).getState()) -
+                              planners::detail::state_cost(*cs, data.getVertex(v).getState());
+      EXPECT_NEAR(weight.value(), expected, 1e-9);
+      uphill += expected > 0;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, data.numEdges());
+  EXPECT_GT(uphill, 0u);  // the tree climbed into the wall somewhere
+  EXPECT_GT(planner->stats().at("transition_tests"), 0.0);
 }

@@ -185,8 +185,8 @@ int run_bench_sampling(const SamplingBenchOptions& o) {
   if (!o.output.empty()) {
     write_text_file_atomic(o.output + ".md", md.str());
     write_text_file_atomic(o.output + ".csv", csv.str());
-    std::printf("\nwritten      %s.md %s.csv %s.log (OMPL benchmark log: ompl_benchmark_statistics.py %s.log)\n",
-                o.output.c_str(), o.output.c_str(), o.output.c_str(), o.output.c_str());
+    std::printf("\nwritten      %s.md %s.csv %s.log (OMPL benchmark log: ompl_benchmark_statistics %s.log -d %s.db)\n",
+                o.output.c_str(), o.output.c_str(), o.output.c_str(), o.output.c_str(), o.output.c_str());
   }
   return 0;
 }

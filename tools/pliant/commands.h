@@ -54,11 +54,24 @@ struct SamplingBenchOptions {
   std::vector<std::string> only;   ///< run only these planners (trrt, gradient_trrt, ompl_trrt)
 };
 
+/// @brief `pliant validate TRAJ --server HOST:PORT`: replay a trajectory on a pliant-validator.
+struct ValidateOptions {
+  std::string trajectory;
+  std::string server;                 ///< HOST:PORT
+  std::string scenario;               ///< scenario path as the server sees it (default: the trajectory's)
+  std::string variant;                ///< variant the trajectory was planned with
+  std::vector<std::string> sets;      ///< simulation settings key=value
+  double timeout = 0.0;               ///< seconds, 0 = the server's limit
+  std::string output;                 ///< validation result JSON
+  bool quiet = false;
+};
+
 int run_inspect(const InspectOptions& o);
 int run_plan(const PlanOptions& o);
 int run_planners();
 int run_sweep(const SweepOptions& o);
 int run_bench_astar(const BenchOptions& o);
+int run_validate(const ValidateOptions& o);
 int run_bench_sampling(const SamplingBenchOptions& o);
 std::map<std::string, std::string> parse_sets(const std::vector<std::string>& sets);
 

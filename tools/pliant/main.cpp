@@ -80,6 +80,17 @@ int main(int argc, char** argv) {
   bench_sampling->add_option("--only", sbo.only, "run only these planners (trrt, gradient_trrt, ompl_trrt)");
   bench_sampling->add_option("-o,--output", sbo.output, "prefix: writes PREFIX.md, PREFIX.csv and PREFIX.log (OMPL log)");
 
+  ValidateOptions vo;
+  auto* validate = app.add_subcommand("validate", "replay a trajectory on a running pliant-validator (Bullet)");
+  validate->add_option("trajectory", vo.trajectory, "trajectory JSON (pliant plan -o)")->required();
+  validate->add_option("--server", vo.server, "HOST:PORT of pliant-validator serve")->required();
+  validate->add_option("--scenario", vo.scenario, "scenario path as the server sees it (default: the trajectory's)");
+  validate->add_option("--variant", vo.variant, "scenario variant the trajectory was planned with");
+  validate->add_option("--set", vo.sets, "simulation setting key=value (repeatable; docs/protocol.md)");
+  validate->add_option("--timeout", vo.timeout, "seconds (default: the server's limit)");
+  validate->add_option("-o,--output", vo.output, "validation result JSON to write");
+  validate->add_flag("-q,--quiet", vo.quiet, "no progress on stderr");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -98,6 +109,7 @@ int main(int argc, char** argv) {
       return run_plan(po);
     }
     if (*planners) return run_planners();
+    if (*validate) return run_validate(vo);
     if (*sweep) return run_sweep(so);
     if (*bench_astar) return run_bench_astar(bo);
     if (*bench_sampling) return run_bench_sampling(sbo);

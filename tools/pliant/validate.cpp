@@ -1,0 +1,65 @@
+// validate.cpp — `pliant validate TRAJ --server HOST:PORT -o result.json`: send a trajectory to a
+// running pliant-validator (docs/protocol.md), show its progress, write the validation result.
+#include "commands.h"
+
+#include "pliant/core/error.h"
+#include "pliant/core/text.h"
+#include "pliant/core/trajectory.h"
+#include "pliant/sim_validator/client.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+namespace pliant::tools {
+
+using core::Error;
+using core::format_error;
+
+int run_validate(const ValidateOptions& o) {
+  if (o.server.empty()) throw Error(format_error("--server", "", "give the validator's HOST:PORT"));
+  if (!(o.timeout >= 0.0) || !std::isfinite(o.timeout))
+    throw Error(format_error("--timeout", std::to_string(o.timeout), "must be a finite number >= 0"));
+  const core::TrajectoryFile traj = core::read_trajectory(o.trajectory);  // checks the file locally first
+  std::ifstream in(o.trajectory, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  sim_validator::ValidateRequest req;
+  req.trajectory_json = text.str();
+  req.scenario_path = o.scenario.empty() ? traj.scenario_path : o.scenario;
+  req.variant = o.variant;
+  for (const auto& [k, v] : parse_sets(o.sets)) req.settings[k] = v;
+  req.timeout_s = o.timeout;
+
+  sim_validator::Client client(o.server);
+  int last = -1;
+  const auto progress = [&](const sim_validator::ValidateProgress& p) {
+    if (o.quiet) return true;
+    if (p.phase == "queued") {
+      std::fprintf(stderr, "\rqueued on %s", o.server.c_str());
+    } else if (p.total_steps > 0) {
+      const int percent = int(100.0 * double(p.step) / double(p.total_steps));
+      if (percent != last)
+        std::fprintf(stderr, "\r%-6s %3d%%  waypoint %llu/%llu  sim %.2f s", p.phase.c_str(), percent,
+                     (unsigned long long)p.waypoint, (unsigned long long)p.waypoints, p.sim_time);
+      last = percent;
+    }
+    return true;
+  };
+  const sim_validator::ValidateResult r = client.validate(req, progress, o.timeout > 0.0 ? o.timeout + 5.0 : 0.0);
+  if (!o.quiet && r.progress_messages > 0) std::fprintf(stderr, "\n");
+  if (!r.ok()) throw Error(format_error("server " + o.server, r.code_name, r.error));
+  if (!o.output.empty()) core::write_text_file_atomic(o.output, r.result_json);
+  std::printf("status %s  waypoints %llu  sim_cost %.6g m^3*m  max robot loss %.4g m^3  max env loss %.4g m^3  "
+              "sim %.2f s  wall %.2f s\n",
+              r.status.c_str(), (unsigned long long)r.waypoints, r.sim_cost, r.max_robot_volume_lost_m3,
+              r.max_env_volume_lost_m3, r.sim_time, r.wall_time);
+  if (r.status != "ok") {
+    std::fprintf(stderr, "pliant: error: validation %s: %s\n", r.status.c_str(), r.message.c_str());
+    return 3;
+  }
+  return 0;
+}
+
+}  // namespace pliant::tools
