@@ -24,10 +24,13 @@ gtest_discover_tests(pliant_planner_tests DISCOVERY_TIMEOUT 60)
 # Bullet replay and the validator service (tests/sim_validator).
 file(GLOB PLIANT_SIM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sim_validator/*.cpp)
 add_executable(pliant_sim_validator_tests ${PLIANT_SIM_TEST_SOURCES})
-target_link_libraries(pliant_sim_validator_tests PRIVATE pliant::sim_validator GTest::gtest_main)
+target_link_libraries(pliant_sim_validator_tests PRIVATE pliant::sim_validator pliant::validator_client
+  nlohmann_json::nlohmann_json GTest::gtest_main)
+add_dependencies(pliant_sim_validator_tests pliant pliant-validator)
 target_compile_options(pliant_sim_validator_tests PRIVATE ${PLIANT_WARNINGS})
 target_compile_definitions(pliant_sim_validator_tests PRIVATE
-  PLIANT_SIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/sim_validator/data" PLIANT_SOURCE_ROOT="${PLIANT_SOURCE_ROOT}")
+  PLIANT_SIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/sim_validator/data" PLIANT_SOURCE_ROOT="${PLIANT_SOURCE_ROOT}"
+  PLIANT_VALIDATOR_EXE="$<TARGET_FILE:pliant-validator>" PLIANT_CLI_EXE="$<TARGET_FILE:pliant>")
 gtest_discover_tests(pliant_sim_validator_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 include(${CMAKE_CURRENT_SOURCE_DIR}/sim_validator/cli.cmake)
 
@@ -49,3 +52,10 @@ add_test(NAME install.find_package
   COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/consumer
           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer_work -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 set_tests_properties(install.find_package PROPERTIES TIMEOUT 300)
+
+# Bullet replay cost vs Eq. 1 (issue 5; docs/benchmarks.md).
+if(PLIANT_BUILD_BENCHMARKS)
+  add_executable(bench_validator bench/bench_validator.cpp)
+  target_link_libraries(bench_validator PRIVATE pliant::sim_validator benchmark::benchmark)
+  target_compile_options(bench_validator PRIVATE ${PLIANT_WARNINGS})
+endif()

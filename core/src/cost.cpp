@@ -1,19 +1,22 @@
 // cost.cpp — CostField: Eq. 1 lookup tables per robot material and pose evaluation.
 #include "pliant/core/cost.h"
 
-#include "cost_kernel.h"
-#include "pliant/core/error.h"
-
 #include <cmath>
 #include <limits>
+
+#include "cost_kernel.h"
+#include "pliant/core/error.h"
 
 namespace pliant::core {
 
 const char* to_string(OutsidePolicy p) {
   switch (p) {
-    case OutsidePolicy::Infeasible: return "infeasible";
-    case OutsidePolicy::Free: return "free";
-    case OutsidePolicy::Rigid: return "rigid";
+    case OutsidePolicy::Infeasible:
+      return "infeasible";
+    case OutsidePolicy::Free:
+      return "free";
+    case OutsidePolicy::Rigid:
+      return "rigid";
   }
   return "?";
 }
@@ -28,9 +31,12 @@ double voxel_cost(const Material& a, double db, double sb) {
 
 double outside_cost(const Material& a, OutsidePolicy p) {
   switch (p) {
-    case OutsidePolicy::Infeasible: return std::numeric_limits<double>::quiet_NaN();
-    case OutsidePolicy::Free: return 0.0;
-    case OutsidePolicy::Rigid: return eq1_cost(a.deformability, a.sensitivity, 0.0, 0.0);
+    case OutsidePolicy::Infeasible:
+      return std::numeric_limits<double>::quiet_NaN();
+    case OutsidePolicy::Free:
+      return 0.0;
+    case OutsidePolicy::Rigid:
+      return eq1_cost(a.deformability, a.sensitivity, 0.0, 0.0);
   }
   return std::numeric_limits<double>::quiet_NaN();
 }

@@ -1,11 +1,11 @@
 // cost_kernel_avx2.cpp — AVX2 version of the Eq. 1 cost kernel (8 robot points per step).
 // Compiled with -mavx2 -mfma -ffp-contract=off; only called after cpu_has_avx2() said yes.
-#include "cost_kernel.h"
-
 #include <immintrin.h>
 
 #include <cmath>
 #include <limits>
+
+#include "cost_kernel.h"
 
 namespace pliant::core::detail {
 
@@ -55,8 +55,7 @@ double cost_kernel_avx2(const KernelArgs& a) {
     const __m256i ix = _mm256_cvttps_epi32(gx);
     const __m256i iy = _mm256_cvttps_epi32(gy);
     const __m256i iz = _mm256_cvttps_epi32(gz);
-    const __m256i idx =
-        _mm256_add_epi32(ix, _mm256_mullo_epi32(nx, _mm256_add_epi32(iy, _mm256_mullo_epi32(ny, iz))));
+    const __m256i idx = _mm256_add_epi32(ix, _mm256_mullo_epi32(nx, _mm256_add_epi32(iy, _mm256_mullo_epi32(ny, iz))));
     // lanes outside the grid take `outside`, padding lanes past n take 0
     const __m256 src = _mm256_and_ps(outside, _mm256_castsi256_ps(valid));
     const __m256 c = _mm256_mask_i32gather_ps(src, a.table, idx, _mm256_castsi256_ps(in), 4);

@@ -1,8 +1,8 @@
 // font.cpp — a 5×7 bitmap font for labelling plots and slices (upper-case ASCII, digits, punctuation).
-#include "pliant/core/image.h"
-
 #include <cctype>
 #include <cstring>
+
+#include "pliant/core/image.h"
 
 namespace pliant::core {
 

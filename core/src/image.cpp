@@ -1,13 +1,13 @@
 // image.cpp — PNG encoding with zlib and slice rendering of D / S / SDF.
 #include "pliant/core/image.h"
 
-#include "pliant/core/error.h"
-#include "pliant/core/trajectory.h"
-
 #include <zlib.h>
 
 #include <algorithm>
 #include <cmath>
+
+#include "pliant/core/error.h"
+#include "pliant/core/trajectory.h"
 
 namespace pliant::core {
 
@@ -81,8 +81,8 @@ Image render_slice(const VoxelGrid& grid, const SignedDistanceField* sdf, const 
                                  std::to_string(spec.max_corner()[req.axis]) + "]"));
   }
   if (layer_out) *layer_out = layer;
-  const int ua = req.axis == 0 ? 1 : 0;       // horizontal axis of the picture
-  const int va = req.axis == 2 ? 1 : 2;       // vertical axis (up)
+  const int ua = req.axis == 0 ? 1 : 0;  // horizontal axis of the picture
+  const int va = req.axis == 2 ? 1 : 2;  // vertical axis (up)
   const int nu = spec.dims[ua], nv = spec.dims[va];
   const int ppv = std::max(1, req.pixels_per_voxel);
   const int panel = nu * ppv, gap = 4;
@@ -104,13 +104,27 @@ Image render_slice(const VoxelGrid& grid, const SignedDistanceField* sdf, const 
       std::uint8_t c[3][3];
       const std::uint8_t grey = std::uint8_t(std::lround(255.0 * d));
       c[0][0] = c[0][1] = c[0][2] = grey;
-      if (std::isnan(s)) { c[1][0] = 255; c[1][1] = 0; c[1][2] = 255; }
-      else if (std::isinf(s)) { c[1][0] = 120; c[1][1] = 0; c[1][2] = 0; }
-      else heat(smax > 0 ? s / smax : 0.0, c[1][0], c[1][1], c[1][2]);
+      if (std::isnan(s)) {
+        c[1][0] = 255;
+        c[1][1] = 0;
+        c[1][2] = 255;
+      } else if (std::isinf(s)) {
+        c[1][0] = 120;
+        c[1][1] = 0;
+        c[1][2] = 0;
+      } else
+        heat(smax > 0 ? s / smax : 0.0, c[1][0], c[1][1], c[1][2]);
       if (sdf) {
         const double x = sdf->at(idx) / dmax;
-        if (x < 0) { c[2][0] = std::uint8_t(255 * (1 + x)); c[2][1] = std::uint8_t(255 * (1 + x)); c[2][2] = 255; }
-        else { c[2][0] = 255; c[2][1] = std::uint8_t(255 * (1 - x)); c[2][2] = std::uint8_t(255 * (1 - x)); }
+        if (x < 0) {
+          c[2][0] = std::uint8_t(255 * (1 + x));
+          c[2][1] = std::uint8_t(255 * (1 + x));
+          c[2][2] = 255;
+        } else {
+          c[2][0] = 255;
+          c[2][1] = std::uint8_t(255 * (1 - x));
+          c[2][2] = std::uint8_t(255 * (1 - x));
+        }
       } else {
         c[2][0] = c[2][1] = c[2][2] = 200;
       }

@@ -2,16 +2,13 @@
 // into one welded, world-of-the-file TriangleMesh, with one-line "<path>: <problem>" errors.
 #include "pliant/core/mesh_io.h"
 
-#include "pliant/core/error.h"
-
-#include <assimp/Importer.hpp>
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
 #include <Eigen/Geometry>
-
 #include <algorithm>
+#include <assimp/Importer.hpp>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
@@ -20,6 +17,8 @@
 #include <fstream>
 #include <sstream>
 #include <unordered_map>
+
+#include "pliant/core/error.h"
 
 namespace pliant::core {
 namespace {
@@ -64,7 +63,7 @@ std::uint64_t bits(double v) {
 
 /// Collects the triangles of a scene, applying node transforms and the load scale.
 class SceneCollector {
-public:
+ public:
   SceneCollector(const std::string& path, const aiScene& scene, double scale)
       : path_(path), scene_(scene), scale_(scale) {}
 
@@ -81,7 +80,7 @@ public:
 
   TriangleMesh take() { return std::move(mesh_); }
 
-private:
+ private:
   void add_mesh(const aiMesh& mesh, unsigned mesh_index, const Eigen::Matrix4d& transform) {
     if (!(mesh.mPrimitiveTypes & aiPrimitiveType_TRIANGLE) || !mesh.mVertices) return;
     std::vector<int> remap(mesh.mNumVertices, -1);
@@ -108,8 +107,8 @@ private:
     const Eigen::Vector3d p = scale_ * h.head<3>() / (h.w() == 0.0 ? 1.0 : h.w());
     if (!p.allFinite()) {
       std::ostringstream msg;
-      msg << "vertex " << vertex_index << " of mesh " << mesh_index << " has a non-finite coordinate ("
-          << v.x << ", " << v.y << ", " << v.z << ")";
+      msg << "vertex " << vertex_index << " of mesh " << mesh_index << " has a non-finite coordinate (" << v.x << ", "
+          << v.y << ", " << v.z << ")";
       fail(path_, msg.str());
     }
     const PositionKey key{bits(p.x()), bits(p.y()), bits(p.z())};

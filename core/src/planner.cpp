@@ -1,24 +1,30 @@
 // planner.cpp — ParamSet parsing/validation and the process-wide planner registry.
 #include "pliant/core/planner.h"
 
-#include "pliant/core/error.h"
-#include "pliant/core/text.h"
-
 #include <algorithm>
 #include <cmath>
 #include <mutex>
 #include <sstream>
 
+#include "pliant/core/error.h"
+#include "pliant/core/text.h"
+
 namespace pliant::core {
 
 const char* to_string(PlanStatus s) {
   switch (s) {
-    case PlanStatus::Solved: return "solved";
-    case PlanStatus::Timeout: return "timeout";
-    case PlanStatus::IterationLimit: return "iteration_limit";
-    case PlanStatus::NoPath: return "no_path";
-    case PlanStatus::InvalidStart: return "invalid_start";
-    case PlanStatus::InvalidGoal: return "invalid_goal";
+    case PlanStatus::Solved:
+      return "solved";
+    case PlanStatus::Timeout:
+      return "timeout";
+    case PlanStatus::IterationLimit:
+      return "iteration_limit";
+    case PlanStatus::NoPath:
+      return "no_path";
+    case PlanStatus::InvalidStart:
+      return "invalid_start";
+    case PlanStatus::InvalidGoal:
+      return "invalid_goal";
   }
   return "?";
 }
@@ -50,8 +56,8 @@ void ParamSet::declare_double(const std::string& name, double* target, double de
                         throw Error(format_error(owner, name, "expected a number, got '" + v + "'"));
                       if (!std::isfinite(x)) throw Error(format_error(owner, name, "must be finite, got '" + v + "'"));
                       if (x < lo || x > hi)
-                        throw Error(format_error(owner, name,
-                                                 "out of range [" + fmt_double(lo) + ", " + fmt_double(hi) + "], got " + v));
+                        throw Error(format_error(
+                            owner, name, "out of range [" + fmt_double(lo) + ", " + fmt_double(hi) + "], got " + v));
                       *target = x;
                     },
                     [=]() { return fmt_double(*target); }};
@@ -62,17 +68,16 @@ void ParamSet::declare_int(const std::string& name, long long* target, long long
   *target = def;
   info_.push_back({name, "int", std::to_string(def), std::to_string(lo) + ":" + std::to_string(hi), description});
   const std::string owner = owner_;
-  entries_[name] = {[=](const std::string& v) {
-                      long long x = 0;
-                      if (!parse_int(v, x))
-                        throw Error(format_error(owner, name, "expected an integer, got '" + v + "'"));
-                      if (x < lo || x > hi)
-                        throw Error(format_error(owner, name,
-                                                 "out of range [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                                                     "], got " + v));
-                      *target = x;
-                    },
-                    [=]() { return std::to_string(*target); }};
+  entries_[name] = {
+      [=](const std::string& v) {
+        long long x = 0;
+        if (!parse_int(v, x)) throw Error(format_error(owner, name, "expected an integer, got '" + v + "'"));
+        if (x < lo || x > hi)
+          throw Error(format_error(owner, name,
+                                   "out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + v));
+        *target = x;
+      },
+      [=]() { return std::to_string(*target); }};
 }
 
 void ParamSet::declare_bool(const std::string& name, bool* target, bool def, const std::string& description) {
@@ -80,9 +85,12 @@ void ParamSet::declare_bool(const std::string& name, bool* target, bool def, con
   info_.push_back({name, "bool", def ? "true" : "false", "true|false", description});
   const std::string owner = owner_;
   entries_[name] = {[=](const std::string& v) {
-                      if (v == "true" || v == "1" || v == "yes") *target = true;
-                      else if (v == "false" || v == "0" || v == "no") *target = false;
-                      else throw Error(format_error(owner, name, "expected true or false, got '" + v + "'"));
+                      if (v == "true" || v == "1" || v == "yes")
+                        *target = true;
+                      else if (v == "false" || v == "0" || v == "no")
+                        *target = false;
+                      else
+                        throw Error(format_error(owner, name, "expected true or false, got '" + v + "'"));
                     },
                     [=]() { return std::string(*target ? "true" : "false"); }};
 }

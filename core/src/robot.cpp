@@ -1,11 +1,11 @@
 // robot.cpp — RobotModel: regroup body points by material into SoA arrays.
 #include "pliant/core/robot.h"
 
-#include "pliant/core/error.h"
-
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+
+#include "pliant/core/error.h"
 
 namespace pliant::core {
 

@@ -1,10 +1,5 @@
 // scenario_build.cpp — turns a parsed scenario into the voxel world: meshes → solids → materials
 // (with sensitivity profiles and virtual padding) → robot points → Eq. 1 cost field.
-#include "pliant/core/error.h"
-#include "pliant/core/mesh_io.h"
-#include "pliant/core/scenario.h"
-#include "pliant/core/voxelize.h"
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -12,6 +7,11 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+
+#include "pliant/core/error.h"
+#include "pliant/core/mesh_io.h"
+#include "pliant/core/scenario.h"
+#include "pliant/core/voxelize.h"
 
 namespace pliant::core {
 
@@ -153,8 +153,8 @@ std::unique_ptr<World> build_world(const ScenarioConfig& config) {
   // 2. solids, profiles and padding, object by object on the sub-grid each one touches
   auto grid = std::make_shared<VoxelGrid>(spec);
   world->occupancy.assign(n, 0);
-  std::vector<float> in_d(n, 2.0f), in_s(n, 0.0f);   // interior material (D = 2 marks "none")
-  std::vector<float> pad_d(n, 2.0f), pad_s(n, 0.0f); // padding material
+  std::vector<float> in_d(n, 2.0f), in_s(n, 0.0f);    // interior material (D = 2 marks "none")
+  std::vector<float> pad_d(n, 2.0f), pad_s(n, 0.0f);  // padding material
   double t_vox = 0, t_mat = 0;
   for (std::size_t oi = 0; oi < config.environment.size(); ++oi) {
     const auto& obj = config.environment[oi];
@@ -273,20 +273,19 @@ void check_endpoints(const World& world) {
     std::ostringstream pos;
     pos << "[" << p.position.x() << ", " << p.position.y() << ", " << p.position.z() << "]";
     if (!spec.contains_world(p.position))
-      throw Error(format_error(world.config.path, std::string(field) + ".position",
-                               pos.str() + " is outside the grid"));
+      throw Error(
+          format_error(world.config.path, std::string(field) + ".position", pos.str() + " is outside the grid"));
     const double c = world.cost.evaluate(iso);
     if (std::isnan(c)) {
       bool outside = false;
-      for (std::size_t i = 0; i < world.robot.size(); ++i)
-        outside |= !spec.contains_world(iso * world.robot.point(i));
+      for (std::size_t i = 0; i < world.robot.size(); ++i) outside |= !spec.contains_world(iso * world.robot.point(i));
       if (outside && world.cost.outside_policy() != OutsidePolicy::Free)
         throw Error(format_error(world.config.path, std::string(field) + ".position",
                                  "robot at " + pos.str() + " sticks out of the grid (grid.outside = " +
                                      to_string(world.cost.outside_policy()) + ")"));
-      throw Error(format_error(world.config.path, std::string(field),
-                               "robot at " + pos.str() +
-                                   " is infeasible: rigid-rigid contact or forbidden material (Eq. 1 cost NaN)"));
+      throw Error(format_error(
+          world.config.path, std::string(field),
+          "robot at " + pos.str() + " is infeasible: rigid-rigid contact or forbidden material (Eq. 1 cost NaN)"));
     }
     if (std::isinf(c))
       throw Error(format_error(world.config.path, std::string(field),

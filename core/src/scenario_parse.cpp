@@ -1,8 +1,5 @@
 // scenario_parse.cpp — strict YAML parsing of scenario files (docs/scenario.md).
 // Every error names the file, the line, the key path and the offending value.
-#include "pliant/core/error.h"
-#include "pliant/core/scenario.h"
-
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -12,6 +9,9 @@
 #include <limits>
 #include <set>
 #include <sstream>
+
+#include "pliant/core/error.h"
+#include "pliant/core/scenario.h"
 
 namespace pliant::core {
 
@@ -40,9 +40,7 @@ struct Field {
       if (c == '\n') c = ' ';
     return s;
   }
-  Field child(const std::string& key) const {
-    return Field{node[key], file, path.empty() ? key : path + "." + key};
-  }
+  Field child(const std::string& key) const { return Field{node[key], file, path.empty() ? key : path + "." + key}; }
   Field item(std::size_t i) const { return Field{node[i], file, path + "[" + std::to_string(i) + "]"}; }
   bool has(const std::string& key) const { return node.IsMap() && node[key].IsDefined() && !node[key].IsNull(); }
 
@@ -231,10 +229,14 @@ ScenarioConfig parse_scenario(const std::string& text, const std::string& path, 
     if (g.has("outside")) {
       Field o = g.child("outside");
       const std::string v = o.string();
-      if (v == "infeasible") c.grid.outside = OutsidePolicy::Infeasible;
-      else if (v == "free") c.grid.outside = OutsidePolicy::Free;
-      else if (v == "rigid") c.grid.outside = OutsidePolicy::Rigid;
-      else o.fail("unknown policy '" + v + "' (expected infeasible, free or rigid)");
+      if (v == "infeasible")
+        c.grid.outside = OutsidePolicy::Infeasible;
+      else if (v == "free")
+        c.grid.outside = OutsidePolicy::Free;
+      else if (v == "rigid")
+        c.grid.outside = OutsidePolicy::Rigid;
+      else
+        o.fail("unknown policy '" + v + "' (expected infeasible, free or rigid)");
     }
     if (g.has("max_memory_mb")) c.grid.max_memory_mb = g.child("max_memory_mb").number(1.0, 1e7);
   }
@@ -265,7 +267,8 @@ ScenarioConfig parse_scenario(const std::string& text, const std::string& path, 
         if (!m.node.IsMap()) m.fail("expected a mapping of material name: material");
         for (const auto& mk : m.node) {
           const std::string mname = mk.first.as<std::string>();
-          if (!c.materials.count(mname)) m.child(mname).fail("overrides material '" + mname + "', which is not defined");
+          if (!c.materials.count(mname))
+            m.child(mname).fail("overrides material '" + mname + "', which is not defined");
           overrides[mname] = parse_material_ref(m.child(mname), c.materials);
         }
       }
@@ -283,8 +286,8 @@ ScenarioConfig parse_scenario(const std::string& text, const std::string& path, 
     if (std::find(c.variants.begin(), c.variants.end(), variant) == c.variants.end()) {
       std::string known;
       for (const auto& v : c.variants) known += (known.empty() ? "" : ", ") + v;
-      throw Error(format_error(path, "variants", "unknown variant '" + variant + "' (known: " +
-                                                     (known.empty() ? "none" : known) + ")"));
+      throw Error(format_error(path, "variants",
+                               "unknown variant '" + variant + "' (known: " + (known.empty() ? "none" : known) + ")"));
     }
     c.variant = variant;
   }

@@ -3,9 +3,6 @@
 // Conventions (sign, half-voxel offset, union rules) are documented in sdf.h.
 #include "pliant/core/sdf.h"
 
-#include "pliant/core/error.h"
-#include "pliant/core/voxelize.h"
-
 #include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/cylinder.h>
@@ -22,6 +19,9 @@
 #include <sstream>
 #include <string>
 #include <thread>
+
+#include "pliant/core/error.h"
+#include "pliant/core/voxelize.h"
 
 namespace pliant::core {
 namespace {

@@ -1,8 +1,8 @@
 // sha256.cpp — FIPS 180-4 SHA-256, used for the scenario content hash in trajectory files.
-#include "pliant/core/scenario.h"
-
 #include <cstdint>
 #include <cstring>
+
+#include "pliant/core/scenario.h"
 
 namespace pliant::core {
 
@@ -37,9 +37,23 @@ void compress(std::uint32_t h[8], const unsigned char* block) {
     const std::uint32_t s0 = rotr(a, 2) ^ rotr(a, 13) ^ rotr(a, 22);
     const std::uint32_t maj = (a & b) ^ (a & c) ^ (b & c);
     const std::uint32_t t2 = s0 + maj;
-    hh = g; g = f; f = e; e = d + t1; d = c; c = b; b = a; a = t1 + t2;
+    hh = g;
+    g = f;
+    f = e;
+    e = d + t1;
+    d = c;
+    c = b;
+    b = a;
+    a = t1 + t2;
   }
-  h[0] += a; h[1] += b; h[2] += c; h[3] += d; h[4] += e; h[5] += f; h[6] += g; h[7] += hh;
+  h[0] += a;
+  h[1] += b;
+  h[2] += c;
+  h[3] += d;
+  h[4] += e;
+  h[5] += f;
+  h[6] += g;
+  h[7] += hh;
 }
 }  // namespace
 

@@ -39,10 +39,14 @@ Eigen::AlignedBox3d ShapeInstance::world_bounds() const {
 
 const char* to_string(Shape::Kind k) {
   switch (k) {
-    case Shape::Kind::Box: return "box";
-    case Shape::Kind::Sphere: return "sphere";
-    case Shape::Kind::Cylinder: return "cylinder";
-    case Shape::Kind::Mesh: return "mesh";
+    case Shape::Kind::Box:
+      return "box";
+    case Shape::Kind::Sphere:
+      return "sphere";
+    case Shape::Kind::Cylinder:
+      return "cylinder";
+    case Shape::Kind::Mesh:
+      return "mesh";
   }
   return "unknown";
 }

@@ -1,18 +1,17 @@
 // trajectory.cpp — trajectory/result JSON (docs/formats.md), path totals, atomic file writes.
 #include "pliant/core/trajectory.h"
 
-#include "pliant/core/error.h"
-
-#include <nlohmann/json.hpp>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
-#include <unistd.h>
+#include "pliant/core/error.h"
 
 namespace pliant::core {
 
@@ -61,9 +60,12 @@ std::string trajectory_to_json(const TrajectoryFile& t) {
                    {"cost", num(w.cost)}});
   }
   j["waypoints"] = wps;
-  j["totals"] = {{"waypoints", t.totals.waypoints},         {"length_m", t.totals.length_m},
-                 {"rotation_rad", t.totals.rotation_rad},   {"deformation", num(t.totals.deformation)},
-                 {"cost_integral", num(t.totals.cost_integral)}, {"max_cost", num(t.totals.max_cost)}};
+  j["totals"] = {{"waypoints", t.totals.waypoints},
+                 {"length_m", t.totals.length_m},
+                 {"rotation_rad", t.totals.rotation_rad},
+                 {"deformation", num(t.totals.deformation)},
+                 {"cost_integral", num(t.totals.cost_integral)},
+                 {"max_cost", num(t.totals.max_cost)}};
   return j.dump(2) + "\n";
 }
 

@@ -20,19 +20,19 @@
 // budget). A small hole thus spoils only the rays through it, and those do not even vote.
 #include "pliant/core/voxelize.h"
 
-#include "pliant/core/error.h"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
 #include <utility>
 
+#include "pliant/core/error.h"
+
 namespace pliant::core {
 namespace {
 
-constexpr double kSlack = 1e-9;       // relative boundary slack of the analytic inside tests
-constexpr int kMaxRaysPerAxis = 64;   // 3 * 64 votes fit in a uint8
+constexpr double kSlack = 1e-9;      // relative boundary slack of the analytic inside tests
+constexpr int kMaxRaysPerAxis = 64;  // 3 * 64 votes fit in a uint8
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kWindingBudget = 1e7;  // max (undecided voxels x triangles) settled by winding number
 
@@ -277,8 +277,9 @@ void voxelize_mesh(const ShapeInstance& inst, const GridSpec& grid, const Voxeli
       }
   if (double(undecided.size()) * double(mesh.faces.size()) > kWindingBudget) return;
   for (const std::size_t local : undecided) {
-    const Eigen::Vector3i ijk = range.lo + Eigen::Vector3i(int(local % stride[1]), int((local / stride[1]) % std::size_t(n.y())),
-                                                           int(local / stride[2]));
+    const Eigen::Vector3i ijk =
+        range.lo +
+        Eigen::Vector3i(int(local % stride[1]), int((local / stride[1]) % std::size_t(n.y())), int(local / stride[2]));
     if (std::abs(winding_number(g, mesh.faces, ijk.cast<double>() + Eigen::Vector3d::Constant(0.5))) >= 0.5)
       mask[grid.linear(ijk)] = 1;
   }

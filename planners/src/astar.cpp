@@ -1,8 +1,6 @@
 // astar.cpp — Algorithm 1 (p-weighted A*) on flat per-voxel arrays with a binary heap.
 #include "pliant/planners/astar.h"
 
-#include "pliant/core/error.h"
-
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -10,6 +8,8 @@
 #include <limits>
 #include <queue>
 #include <thread>
+
+#include "pliant/core/error.h"
 
 namespace pliant::planners {
 
@@ -63,7 +63,8 @@ AStarPlanner::AStarPlanner() : Planner("astar") {
   params_.declare_double("p", &p_, 0.5, 0.0, 1.0,
                          "weight of deformation vs length: f = (1-p)(g+h) + p*deform (Algorithm 1)");
   params_.declare_int("connectivity", &connectivity_, 26, 6, 26, "lattice neighbours: 6 or 26");
-  params_.declare_int("max_expansions", &max_expansions_, 0, 0, 1LL << 40, "stop after this many expansions; 0 = no limit");
+  params_.declare_int("max_expansions", &max_expansions_, 0, 0, 1LL << 40,
+                      "stop after this many expansions; 0 = no limit");
 }
 
 namespace {

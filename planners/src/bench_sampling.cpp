@@ -1,11 +1,6 @@
 // bench_sampling.cpp — repeated seeded runs of the sampling planners through ompl::tools::Benchmark.
 #include "pliant/planners/bench_sampling.h"
 
-#include "pliant/core/error.h"
-#include "pliant/core/trajectory.h"
-#include "pliant/planners/sampling.h"
-#include "sampling_internal.h"
-
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/tools/benchmark/Benchmark.h>
@@ -14,6 +9,11 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+
+#include "pliant/core/error.h"
+#include "pliant/core/trajectory.h"
+#include "pliant/planners/sampling.h"
+#include "sampling_internal.h"
 
 namespace pliant::planners {
 
@@ -39,7 +39,9 @@ std::vector<SamplingBenchRun> run_sampling_bench(const SamplingBenchRequest& req
     auto probe = make_sampling_planner(c.planner);
     for (const auto& [k, v] : c.params) probe->params().set(k, v);
     detail::SamplingParams p;
-    const auto get = [&](const char* k, double def) { return probe->params().has(k) ? std::stod(probe->params().get(k)) : def; };
+    const auto get = [&](const char* k, double def) {
+      return probe->params().has(k) ? std::stod(probe->params().get(k)) : def;
+    };
     p.range = get("range", p.range);
     p.goal_bias = get("goal_bias", p.goal_bias);
     p.init_temperature = get("init_temperature", p.init_temperature);

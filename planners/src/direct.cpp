@@ -36,8 +36,8 @@ PlanResult DirectPlanner::solve(const PlanRequest& req) {
   const double sweep = dist + w.robot.radius() * ang;
   const double samples = std::ceil(sweep / step);
   if (samples + 1 > double(max_waypoints_))
-    return finish(PlanStatus::IterationLimit, "segment needs " + std::to_string((long long)samples + 1) +
-                                                  " samples, more than max_waypoints");
+    return finish(PlanStatus::IterationLimit,
+                  "segment needs " + std::to_string((long long)samples + 1) + " samples, more than max_waypoints");
   const long long n = std::max<long long>(1, (long long)samples);
   for (long long i = 0; i <= n; ++i) {
     const double t = double(i) / double(n);
@@ -48,8 +48,8 @@ PlanResult DirectPlanner::solve(const PlanRequest& req) {
     if (i != 0 && i != n) res.stats["states_evaluated"] += 1;
     if (!cost_feasible(wp.cost)) {
       res.waypoints.clear();
-      return finish(PlanStatus::NoPath, "straight segment is blocked at sample " + std::to_string(i) + " of " +
-                                            std::to_string(n));
+      return finish(PlanStatus::NoPath,
+                    "straight segment is blocked at sample " + std::to_string(i) + " of " + std::to_string(n));
     }
     res.waypoints.push_back(wp);
     if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > req.time_limit) {

@@ -42,18 +42,18 @@ double sweep_distance(const CostSpace& cs, const ob::State* a, const ob::State* 
 namespace {
 
 class CostValidityChecker : public ob::StateValidityChecker {
-public:
+ public:
   CostValidityChecker(const ob::SpaceInformationPtr& si, const CostSpace* cs) : ob::StateValidityChecker(si), cs_(cs) {}
   bool isValid(const ob::State* s) const override { return cost_feasible(state_cost(*cs_, s)); }
 
-private:
+ private:
   const CostSpace* cs_;
 };
 
 /// Checks every state along the interpolated edge so that no robot point moves more than
 /// motion_step between two checks.
 class VoxelMotionValidator : public ob::MotionValidator {
-public:
+ public:
   VoxelMotionValidator(const ob::SpaceInformationPtr& si, const CostSpace* cs) : ob::MotionValidator(si), cs_(cs) {}
   bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
     std::pair<ob::State*, double> last{nullptr, 0.0};
@@ -63,7 +63,7 @@ public:
     return check(s1, s2, last);
   }
 
-private:
+ private:
   bool check(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& last) const {
     if (!si_->isValid(s2)) {
       invalid_++;
@@ -99,7 +99,7 @@ private:
 
 /// Uniform SE(3) sampler over the translation bounds with uniform orientation, seeded per instance.
 class SeededSampler : public ob::StateSampler {
-public:
+ public:
   SeededSampler(const ob::StateSpace* space, unsigned long long seed) : ob::StateSampler(space) {
     rng_.setLocalSeed(std::uint_fast32_t(seed & 0xffffffffULL));
   }

@@ -3,8 +3,6 @@
 // sampler (so every run is reproducible from its seed) and the cost objective OMPL's TRRT uses.
 #pragma once
 
-#include "pliant/core/scenario.h"
-
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/OptimizationObjective.h>
 #include <ompl/base/SpaceInformation.h>
@@ -14,6 +12,8 @@
 
 #include <atomic>
 #include <memory>
+
+#include "pliant/core/scenario.h"
 
 namespace pliant::planners::detail {
 
@@ -46,13 +46,13 @@ double motion_cost_integral(const CostSpace& cs, const ob::State* a, const ob::S
 /// Eq. 1 state cost as an OMPL objective (for OMPL's TRRT); motion cost = mechanical work
 /// max(0, c2 − c1) + path_length_weight·distance, as OMPL's MechanicalWorkOptimizationObjective.
 class CostObjective : public ob::OptimizationObjective {
-public:
+ public:
   CostObjective(const ob::SpaceInformationPtr& si, std::shared_ptr<const CostSpace> cs, double path_length_weight);
   ob::Cost stateCost(const ob::State* s) const override;
   ob::Cost motionCost(const ob::State* s1, const ob::State* s2) const override;
   bool isSymmetric() const override { return false; }
 
-private:
+ private:
   std::shared_ptr<const CostSpace> cs_;
   double path_length_weight_;
 };

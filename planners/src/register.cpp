@@ -1,18 +1,19 @@
 // register.cpp — the built-in planner table.
 #include "pliant/planners/register.h"
 
+#include <mutex>
+
 #include "pliant/planners/astar.h"
 #include "pliant/planners/direct.h"
 #include "pliant/planners/sampling.h"
-
-#include <mutex>
 
 namespace pliant::planners {
 
 void register_builtin_planners() {
   static std::once_flag once;
   std::call_once(once, [] {
-    core::register_planner({"astar", "p-weighted A* over 3-D translation (Algorithm 1): optimum of (1-p)*length + p*deformation",
+    core::register_planner({"astar",
+                            "p-weighted A* over 3-D translation (Algorithm 1): optimum of (1-p)*length + p*deformation",
                             [] { return std::make_unique<AStarPlanner>(); }});
     core::register_planner({"trrt", "T-RRT with nFailMax (Jaillet, Cortes, Simeon 2010), 6-DOF over SE(3)",
                             [] { return make_sampling_planner("trrt"); }});

@@ -3,12 +3,6 @@
 // densifies the path at voxel resolution, smooths it (optionally) and reports statistics.
 #include "pliant/planners/sampling.h"
 
-#include "ompl_space.h"
-#include "pliant/core/error.h"
-#include "pliant/core/trajectory.h"
-#include "sampling_internal.h"
-#include "trrt.h"
-
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/goals/GoalState.h>
@@ -21,6 +15,12 @@
 #include <cmath>
 #include <random>
 
+#include "ompl_space.h"
+#include "pliant/core/error.h"
+#include "pliant/core/trajectory.h"
+#include "sampling_internal.h"
+#include "trrt.h"
+
 namespace pliant::planners {
 
 using namespace pliant::core;
@@ -32,7 +32,7 @@ namespace detail {
 namespace {
 /// OMPL's TRRT with its transition-test RNG seeded (OMPL seeds it from a global seed otherwise).
 class SeededOmplTRRT : public og::TRRT {
-public:
+ public:
   using og::TRRT::TRRT;
   void seed(unsigned long long s) { rng_.setLocalSeed(std::uint_fast32_t(s * 2654435761ULL + 99)); }
 };
@@ -41,8 +41,10 @@ public:
 ob::PlannerPtr build_planner(const std::string& kind, const std::shared_ptr<CostSpace>& cs, const SamplingParams& p) {
   if (kind == "ompl_trrt") {
     auto t = std::make_shared<SeededOmplTRRT>(cs->si);
-    if (p.range > 0) t->setRange(p.range);
-    else t->setRange(10.0 * cs->world->grid->spec().resolution);  // same default extension as ours
+    if (p.range > 0)
+      t->setRange(p.range);
+    else
+      t->setRange(10.0 * cs->world->grid->spec().resolution);  // same default extension as ours
     t->setGoalBias(p.goal_bias);
     t->setInitTemperature(p.init_temperature);
     t->setTempChangeFactor(p.temp_change_factor);
@@ -143,7 +145,7 @@ std::vector<Waypoint> shortcut(const CostSpace& cs, std::vector<Waypoint> w, lon
 namespace {
 
 class SamplingPlanner : public Planner {
-public:
+ public:
   explicit SamplingPlanner(const std::string& name) : Planner(name), kind_(name) {
     auto& p = p_;
     // trrt / gradient_trrt defaults were tuned on configs/wall_6dof.yaml (docs/benchmarks.md): a slow
@@ -164,10 +166,12 @@ public:
       d_ratio = defaults.getFrontierNodeRatio();
       d_cost_threshold = std::min(1e30, defaults.getCostThreshold());
     }
-    params_.declare_double("range", &p.range, d_range, 0.0, 10.0, "max extension, metres of robot-point motion; 0 = 10 voxels");
+    params_.declare_double("range", &p.range, d_range, 0.0, 10.0,
+                           "max extension, metres of robot-point motion; 0 = 10 voxels");
     params_.declare_double("goal_bias", &p.goal_bias, d_goal_bias, 0.0, 1.0, "probability of sampling the goal");
     params_.declare_double("init_temperature", &p.init_temperature, d_init_t, 1e-12, 1e12, "initial temperature T");
-    params_.declare_double("temp_change_factor", &p.temp_change_factor, d_alpha, kind_ == "ompl_trrt" ? 0.0 : 1.0, 100.0,
+    params_.declare_double("temp_change_factor", &p.temp_change_factor, d_alpha, kind_ == "ompl_trrt" ? 0.0 : 1.0,
+                           100.0,
                            kind_ == "ompl_trrt" ? "OMPL's temperature change factor" : "temperature factor alpha");
     params_.declare_double("frontier_threshold", &p.frontier_threshold, d_frontier, 0.0, 10.0,
                            "extensions shorter than this are refinements; 0 = range/2 (OMPL: its own default)");
@@ -232,8 +236,9 @@ public:
     const ob::PlannerStatus st = planner->solve(ptc);
     res.stats = detail::planner_stats(planner);
     if (st != ob::PlannerStatus::EXACT_SOLUTION || !pdef->hasExactSolution()) {
-      const bool iter_limit = p_.max_iterations > 0 && (kind_ == "ompl_trrt" ? iterations > p_.max_iterations
-                                                                            : res.stats["iterations"] >= double(p_.max_iterations));
+      const bool iter_limit =
+          p_.max_iterations > 0 && (kind_ == "ompl_trrt" ? iterations > p_.max_iterations
+                                                         : res.stats["iterations"] >= double(p_.max_iterations));
       return finish(iter_limit ? PlanStatus::IterationLimit : PlanStatus::Timeout,
                     iter_limit ? "iteration limit reached" : "time limit reached");
     }
@@ -247,7 +252,7 @@ public:
     return finish(PlanStatus::Solved, "");
   }
 
-private:
+ private:
   std::string kind_;
   detail::SamplingParams p_;
 };

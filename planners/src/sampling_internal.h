@@ -2,14 +2,14 @@
 // tree paths into dense pliant waypoints. Shared by the planner adapter and the benchmark.
 #pragma once
 
-#include "ompl_space.h"
-#include "pliant/core/planner.h"
-
 #include <ompl/base/Planner.h>
 
 #include <memory>
 #include <string>
 #include <vector>
+
+#include "ompl_space.h"
+#include "pliant/core/planner.h"
 
 namespace pliant::planners::detail {
 
@@ -23,7 +23,8 @@ struct SamplingParams {
 };
 
 /// Create the OMPL planner of `kind` on `cs` with `params` (not yet seeded).
-ob::PlannerPtr build_planner(const std::string& kind, const std::shared_ptr<CostSpace>& cs, const SamplingParams& params);
+ob::PlannerPtr build_planner(const std::string& kind, const std::shared_ptr<CostSpace>& cs,
+                             const SamplingParams& params);
 /// Seed the planner's own RNG and the samplers it will allocate (call before setup()/solve()).
 void seed_planner(const ob::PlannerPtr& planner, const CostSpace& cs, unsigned long long seed);
 /// Counters of the last solve (our planners) plus the node count.

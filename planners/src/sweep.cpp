@@ -1,11 +1,6 @@
 // sweep.cpp — parallel p sweep with shared lattice costs, path classes and the Pareto front.
 #include "pliant/planners/sweep.h"
 
-#include "pliant/core/error.h"
-#include "pliant/core/text.h"
-#include "pliant/core/trajectory.h"
-#include "pliant/planners/astar.h"
-
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -13,6 +8,11 @@
 #include <mutex>
 #include <sstream>
 #include <thread>
+
+#include "pliant/core/error.h"
+#include "pliant/core/text.h"
+#include "pliant/core/trajectory.h"
+#include "pliant/planners/astar.h"
 
 namespace pliant::planners {
 

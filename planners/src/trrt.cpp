@@ -1,8 +1,6 @@
 // trrt.cpp — T-RRT (Jaillet et al. 2010) with nFailMax, and GradienT-RRT (Berenson et al. 2011).
 #include "trrt.h"
 
-#include "pliant/core/gradient.h"
-
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/goals/GoalState.h>
 #include <ompl/datastructures/NearestNeighborsGNATNoThreadSafety.h>
@@ -10,6 +8,8 @@
 
 #include <cmath>
 #include <limits>
+
+#include "pliant/core/gradient.h"
 
 namespace pliant::planners::detail {
 
@@ -19,7 +19,8 @@ TRRT::TRRT(std::shared_ptr<const CostSpace> cs, bool gradient)
   specs_.directed = true;
   // every parameter is an OMPL planner parameter (name, setter, getter, suggested range)
   const auto declare = [this](const std::string& name, double* value, const std::string& range) {
-    params().declareParam<double>(name, [value](double v) { *value = v; }, [value] { return *value; });
+    params().declareParam<double>(
+        name, [value](double v) { *value = v; }, [value] { return *value; });
     params()[name].setRangeSuggestion(range);
   };
   declare("range", &range, "0.:0.001:10.");
@@ -62,7 +63,8 @@ void TRRT::getPlannerData(ob::PlannerData& data) const {
     if (m.parent)
       data.addEdge(ob::PlannerDataVertex(m.parent->state), ob::PlannerDataVertex(m.state), ob::PlannerDataEdge(),
                    ob::Cost(m.cost - m.parent->cost));
-    else data.addStartVertex(ob::PlannerDataVertex(m.state));
+    else
+      data.addStartVertex(ob::PlannerDataVertex(m.state));
   }
 }
 
@@ -204,15 +206,19 @@ ob::PlannerStatus TRRT::solve(const ob::PlannerTerminationCondition& ptc) {
   while (!ptc && (max_iterations_ <= 0 || it < max_iterations_)) {
     ++it;
     const bool to_goal = rng_.uniform01() < goal_bias;
-    if (to_goal) si_->copyState(rand, goal->getState());
-    else sampler_->sampleUniform(rand);
+    if (to_goal)
+      si_->copyState(rand, goal->getState());
+    else
+      sampler_->sampleUniform(rand);
     Motion probe;
     probe.state = rand;
     Motion* near = nn_->nearest(&probe);
     const double d_rand = si_->distance(near->state, rand);
     if (!to_goal && !min_expand_control(d_rand)) continue;
-    if (d_rand > range_) si_->getStateSpace()->interpolate(near->state, rand, range_ / d_rand, cand);
-    else si_->copyState(cand, rand);
+    if (d_rand > range_)
+      si_->getStateSpace()->interpolate(near->state, rand, range_ / d_rand, cand);
+    else
+      si_->copyState(cand, rand);
     EdgeProfile edge = profile(near->state, cand, near->cost);
     if (!edge.valid) continue;
     double c_new = edge.end_cost;

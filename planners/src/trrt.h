@@ -20,8 +20,6 @@
 // sampling rarely hits.
 #pragma once
 
-#include "ompl_space.h"
-
 #include <ompl/base/Planner.h>
 #include <ompl/datastructures/NearestNeighbors.h>
 #include <ompl/util/RandomNumbers.h>
@@ -31,10 +29,12 @@
 #include <memory>
 #include <string>
 
+#include "ompl_space.h"
+
 namespace pliant::planners::detail {
 
 class TRRT : public ob::Planner {
-public:
+ public:
   TRRT(std::shared_ptr<const CostSpace> cs, bool gradient);
   ~TRRT() override;
 
@@ -49,21 +49,21 @@ public:
   const std::map<std::string, double>& stats() const { return stats_; }
 
   // parameters (declared with OMPL's declareParam in the constructor)
-  double range = 0.0;                 ///< max extension (metres of robot-point motion); 0 = 10 voxels
+  double range = 0.0;  ///< max extension (metres of robot-point motion); 0 = 10 voxels
   double goal_bias = 0.0;
-  double max_states_failed = 10;      ///< nFailMax
-  double temp_change_factor = 1.1;    ///< α
+  double max_states_failed = 10;    ///< nFailMax
+  double temp_change_factor = 1.1;  ///< α
   double init_temperature = 1e-6;
-  double frontier_threshold = 0.0;    ///< δ; 0 = range / 2
-  double frontier_node_ratio = 0.1;   ///< ρ
+  double frontier_threshold = 0.0;   ///< δ; 0 = range / 2
+  double frontier_node_ratio = 0.1;  ///< ρ
   double cost_threshold = std::numeric_limits<double>::infinity();
-  double k_constant = 0.0;            ///< K; 0 = mean cost of start and goal, or 1 if that is 0
-  double goal_tolerance = 0.0;        ///< connect attempts when this close to the goal; 0 = range
-  double gradient_step = 0.0;         ///< metres per descent step; 0 = one voxel
+  double k_constant = 0.0;      ///< K; 0 = mean cost of start and goal, or 1 if that is 0
+  double goal_tolerance = 0.0;  ///< connect attempts when this close to the goal; 0 = range
+  double gradient_step = 0.0;   ///< metres per descent step; 0 = one voxel
   double gradient_max_steps = 20;
-  double peak_edge_test = 0;          ///< 1: transition test on the edge's highest cost, 0: end state
+  double peak_edge_test = 0;  ///< 1: transition test on the edge's highest cost, 0: end state
 
-private:
+ private:
   struct Motion {
     ob::State* state = nullptr;
     Motion* parent = nullptr;

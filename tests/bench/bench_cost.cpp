@@ -1,11 +1,11 @@
 // bench_cost.cpp — Google Benchmark of the Eq. 1 pose evaluation, the hot path of every planner.
 // Paper §IV-E: 84 µs for a 1000-voxel cube. Target here: ≤ 1 µs on one core.
-#include "pliant/core/cost.h"
-#include "pliant/core/scenario.h"
-
 #include <benchmark/benchmark.h>
 
 #include <random>
+
+#include "pliant/core/cost.h"
+#include "pliant/core/scenario.h"
 
 using namespace pliant::core;
 
@@ -91,8 +91,10 @@ void run(benchmark::State& state, const Fixture& f, bool scalar, bool reference)
   for (auto _ : state) {
     const Eigen::Isometry3d& p = f.poses[i++ & 4095];
     const double c = reference ? field.evaluate_reference(p) : field.evaluate(p);
-    if (std::isnan(c)) ++infeasible;
-    else sum += c;
+    if (std::isnan(c))
+      ++infeasible;
+    else
+      sum += c;
     benchmark::DoNotOptimize(sum);
   }
   state.counters["points"] = double(f.robot.size());

@@ -1,17 +1,16 @@
 // bench_sdf.cpp — Google Benchmark of build_sdf on a 100^3 grid: EDT only and FCL-refined for a
 // box + sphere + cylinder scene, and FCL-refined for a ~2k-triangle mesh sphere.
-#include "pliant/core/sdf.h"
-#include "pliant/core/voxelize.h"
-
 #include <benchmark/benchmark.h>
-
-#include "../support/uv_sphere.h"
 
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstdint>
 #include <memory>
 #include <vector>
+
+#include "../support/uv_sphere.h"
+#include "pliant/core/sdf.h"
+#include "pliant/core/voxelize.h"
 
 namespace {
 

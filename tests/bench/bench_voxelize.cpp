@@ -1,16 +1,14 @@
 // bench_voxelize.cpp — solid voxelization of a ~10k-triangle closed mesh on a 100³ grid, and the
 // world build of the bundled scenarios.
-#include "pliant/core/scenario.h"
-#include "pliant/core/voxelize.h"
-
 #include <benchmark/benchmark.h>
-
-#include "../support/uv_sphere.h"
 
 #include <cmath>
 
-using namespace pliant::core;
+#include "../support/uv_sphere.h"
+#include "pliant/core/scenario.h"
+#include "pliant/core/voxelize.h"
 
+using namespace pliant::core;
 
 static void BM_Voxelize_Mesh10k_100cubed(benchmark::State& state) {
   const auto mesh = pliant::test::uv_sphere(0.35, 71, 71);

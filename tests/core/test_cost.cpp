@@ -1,11 +1,11 @@
 // test_cost.cpp — Eq. 1 semantics (every branch, all four hard/soft combinations) and the fast
 // kernels against the double-precision reference.
-#include "pliant/core/cost.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
+
+#include "pliant/core/cost.h"
 
 using namespace pliant::core;
 
@@ -39,11 +39,11 @@ Eigen::Isometry3d at(double x, double y, double z) {
 }  // namespace
 
 TEST(CostEq1, WeightsBySoftness) {
-  EXPECT_DOUBLE_EQ(eq1_cost(0.5, 2.0, 0.5, 4.0), 3.0);        // equal D: mean of S
-  EXPECT_DOUBLE_EQ(eq1_cost(0.0, 9.0, 0.5, 4.0), 4.0);        // rigid robot: only env counts
-  EXPECT_DOUBLE_EQ(eq1_cost(0.5, 4.0, 0.0, 9.0), 4.0);        // rigid env: only robot counts
+  EXPECT_DOUBLE_EQ(eq1_cost(0.5, 2.0, 0.5, 4.0), 3.0);  // equal D: mean of S
+  EXPECT_DOUBLE_EQ(eq1_cost(0.0, 9.0, 0.5, 4.0), 4.0);  // rigid robot: only env counts
+  EXPECT_DOUBLE_EQ(eq1_cost(0.5, 4.0, 0.0, 9.0), 4.0);  // rigid env: only robot counts
   EXPECT_DOUBLE_EQ(eq1_cost(0.75, 1.0, 0.25, 5.0), 0.75 * 1.0 + 0.25 * 5.0);
-  EXPECT_TRUE(std::isnan(eq1_cost(0.0, 1.0, 0.0, 1.0)));      // both rigid: 0/0
+  EXPECT_TRUE(std::isnan(eq1_cost(0.0, 1.0, 0.0, 1.0)));  // both rigid: 0/0
   EXPECT_TRUE(std::isnan(eq1_cost(0.5, std::nan(""), 0.5, 1.0)));
   EXPECT_TRUE(std::isnan(eq1_cost(0.5, 1.0, 0.5, std::nan(""))));
   EXPECT_TRUE(std::isinf(eq1_cost(0.5, 1.0, 0.5, INFINITY)));
@@ -81,9 +81,9 @@ TEST_P(CostCombos, CubeInsideUniformMaterial) {
 }
 
 INSTANTIATE_TEST_SUITE_P(HardSoft, CostCombos,
-                         ::testing::Values(Combo{0.0f, 1.0f, 0.0f, 1.0f, false, 0.0},   // hard robot, hard env
-                                           Combo{0.0f, 1.0f, 0.5f, 3.0f, true, 3.0},    // hard robot, soft env
-                                           Combo{0.5f, 2.0f, 0.0f, 1.0f, true, 2.0},    // soft robot, hard env
+                         ::testing::Values(Combo{0.0f, 1.0f, 0.0f, 1.0f, false, 0.0},  // hard robot, hard env
+                                           Combo{0.0f, 1.0f, 0.5f, 3.0f, true, 3.0},   // hard robot, soft env
+                                           Combo{0.5f, 2.0f, 0.0f, 1.0f, true, 2.0},   // soft robot, hard env
                                            Combo{0.5f, 2.0f, 0.25f, 8.0f, true, (0.5 * 2.0 + 0.25 * 8.0) / 0.75}));
 
 TEST(CostField, FreeSpaceCostsNothingEvenForSoftRobots) {
@@ -126,7 +126,7 @@ TEST(CostField, RigidCoreInSoftShell) {
 TEST(CostField, OutsidePolicies) {
   auto env = uniform_grid(10, 0.01, 1.0f, 0.0f);  // spans [-0.05, 0.05]
   const auto pts = cube_points(2, 0.01);
-  std::vector<Material> mats = {Material::rigid(), Material::rigid(), Material::rigid(), Material::rigid(),
+  std::vector<Material> mats = {Material::rigid(),  Material::rigid(),  Material::rigid(),  Material::rigid(),
                                 Material{0.5, 3.0}, Material{0.5, 3.0}, Material{0.5, 3.0}, Material{0.5, 3.0}};
   RobotModel robot(pts, mats, 0.01);
   const Eigen::Isometry3d out = at(1.0, 0, 0);
@@ -150,7 +150,7 @@ TEST(CostField, NanSensitivityAndInfinitePropagate) {
   g->set(g->spec().linear({2, 2, 2}), 0.5f, INFINITY);
   RobotModel robot({Eigen::Vector3d(0.005, 0.005, 0.005)}, {Material{0.5, 1.0}}, 0.01);
   CostField f(g, robot);
-  EXPECT_TRUE(std::isnan(f.evaluate(at(0, 0, 0))));          // voxel (5,5,5)
+  EXPECT_TRUE(std::isnan(f.evaluate(at(0, 0, 0))));              // voxel (5,5,5)
   EXPECT_TRUE(std::isinf(f.evaluate(at(-0.03, -0.03, -0.03))));  // voxel (2,2,2)
   EXPECT_NEAR(f.evaluate(at(0.01, 0, 0)), 1.0, 1e-7);
 }

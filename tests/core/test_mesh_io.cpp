@@ -1,13 +1,9 @@
 // test_mesh_io.cpp — load_mesh over every supported format (bounds, faces, volume, node transforms,
 // scale), its one-line errors, format_error, and the bounds of shapes and placed shapes.
-#include "pliant/core/error.h"
-#include "pliant/core/mesh_io.h"
-#include "pliant/core/shape.h"
-
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <Eigen/Geometry>
-
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -17,9 +13,12 @@
 #include <limits>
 #include <map>
 #include <string>
-#include <unistd.h>
 #include <utility>
 #include <vector>
+
+#include "pliant/core/error.h"
+#include "pliant/core/mesh_io.h"
+#include "pliant/core/shape.h"
 
 namespace {
 
@@ -91,11 +90,10 @@ void expect_load_error(const std::string& path, const std::string& problem, cons
 
 /// Scratch directory for files the error tests write; removed afterwards.
 class MeshIoFiles : public ::testing::Test {
-protected:
+ protected:
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("pliant_mesh_io_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = std::filesystem::temp_directory_path() / ("pliant_mesh_io_" + std::to_string(::getpid()) + "_" +
+                                                     ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::filesystem::create_directories(dir_);
   }
   void TearDown() override {
@@ -177,7 +175,7 @@ TEST(MeshIo, ScaleIsApplied) {
 
 TEST(MeshIo, UvSphere) {
   const auto mesh = load_mesh(data_path("sphere.obj"));
-  EXPECT_EQ(mesh->faces.size(), 798u);          // 21 slices x 20 stacks
+  EXPECT_EQ(mesh->faces.size(), 798u);  // 21 slices x 20 stacks
   EXPECT_EQ(mesh->vertices.size(), 2u + 19u * 21u);
   expect_indices_valid(*mesh);
   EXPECT_EQ(boundary_edges(*mesh), 0);
@@ -206,15 +204,13 @@ TEST_F(MeshIoFiles, DegenerateTrianglesAndTheirVerticesAreDropped) {
                         "0.5 -0.5 0.5", "0.5 0.5 0.5", "-0.5 0.5 0.5", "0 -0.5 -0.5", "3 3 3"})
     obj += std::string("v ") + v + "\n";
   obj += "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
-  obj += "f 1 9 2\n";   // collinear corners: zero area
+  obj += "f 1 9 2\n";    // collinear corners: zero area
   obj += "f 10 10 7\n";  // repeated vertex
   const auto mesh = load_mesh(write("degenerate.obj", obj));
   expect_cube(*mesh, Eigen::Vector3d::Zero(), 1.0);
 }
 
-TEST_F(MeshIoFiles, MissingFile) {
-  expect_load_error((dir_ / "does_not_exist.obj").string(), "file not found");
-}
+TEST_F(MeshIoFiles, MissingFile) { expect_load_error((dir_ / "does_not_exist.obj").string(), "file not found"); }
 
 TEST_F(MeshIoFiles, DirectoryIsUnreadable) {
   const std::filesystem::path d = dir_ / "folder.obj";
@@ -259,7 +255,8 @@ TEST_F(MeshIoFiles, TruncatedBinaryStlFails) {
 
 TEST_F(MeshIoFiles, NonFiniteVertex) {
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  const std::string path = write("nan.stl", binary_stl({{0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 0, 0, nan, 0, 0, 0, 0, 1}}, 2));
+  const std::string path =
+      write("nan.stl", binary_stl({{0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 0, 0, nan, 0, 0, 0, 0, 1}}, 2));
   expect_load_error(path, "non-finite");
   const float inf = std::numeric_limits<float>::infinity();
   const std::string path2 = write("inf.stl", binary_stl({{0, 0, 0, 1, 0, 0, 0, inf, 0}}, 1));

@@ -1,15 +1,15 @@
 // test_scenario.cpp — scenario parsing rules, world building (materials, overlaps, padding,
 // sensitivity profiles, robot cores), content hashes, trajectory JSON round trip, PNG output.
-#include "pliant/core/error.h"
-#include "pliant/core/image.h"
-#include "pliant/core/scenario.h"
-#include "pliant/core/trajectory.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+
+#include "pliant/core/error.h"
+#include "pliant/core/image.h"
+#include "pliant/core/scenario.h"
+#include "pliant/core/trajectory.h"
 
 using namespace pliant::core;
 
@@ -83,9 +83,11 @@ TEST(ScenarioParse, ErrorsNameFileLineKeyAndValue) {
   EXPECT_NE(error_of(base + "materials: {m: {deformability: -0.1, sensitivity: 1}}\n")
                 .find("materials.m.deformability: out of range [0, 1], got -0.1"),
             std::string::npos);
-  EXPECT_NE(error_of(base + "environment: [{shape: cone, material: rigid}]\n").find("environment[0].shape: unknown shape 'cone'"),
+  EXPECT_NE(error_of(base + "environment: [{shape: cone, material: rigid}]\n")
+                .find("environment[0].shape: unknown shape 'cone'"),
             std::string::npos);
-  EXPECT_NE(error_of(base + "environment: [{name: a, shape: sphere, radius: 0.1, material: rigid}, {name: a, shape: sphere, radius: 0.1, material: rigid}]\n")
+  EXPECT_NE(error_of(base + "environment: [{name: a, shape: sphere, radius: 0.1, material: rigid}, {name: a, shape: "
+                            "sphere, radius: 0.1, material: rigid}]\n")
                 .find("duplicate object name 'a'"),
             std::string::npos);
   EXPECT_NE(error_of(base + "planner: {seed: 1.5}\n").find("planner.seed: expected an integer"), std::string::npos);
@@ -94,7 +96,8 @@ TEST(ScenarioParse, ErrorsNameFileLineKeyAndValue) {
   EXPECT_NE(error_of("grid: {size: [1, 1, 1], dims: [1, 1, 1], resolution: 0.01}\n" + base.substr(base.find("robot")))
                 .find("exactly one of size"),
             std::string::npos);
-  EXPECT_NE(error_of(base + "materials: {rigid: {deformability: 1, sensitivity: 0}}\n").find("built in"), std::string::npos);
+  EXPECT_NE(error_of(base + "materials: {rigid: {deformability: 1, sensitivity: 0}}\n").find("built in"),
+            std::string::npos);
   EXPECT_NE(error_of("- just\n- a list\n").find("expected a mapping"), std::string::npos);
 }
 
@@ -196,7 +199,8 @@ TEST(ScenarioBuild, BundledScenariosBuildAndHashTracksContent) {
   EXPECT_GT(mesh->robot.size(), 100u);
   // changing the scenario text changes the hash
   const std::string tmp = (std::filesystem::temp_directory_path() / "pliant_hash_test.yaml").string();
-  std::filesystem::copy_file(root + "/configs/triple_wall.yaml", tmp, std::filesystem::copy_options::overwrite_existing);
+  std::filesystem::copy_file(root + "/configs/triple_wall.yaml", tmp,
+                             std::filesystem::copy_options::overwrite_existing);
   const std::string h1 = build_world(load_scenario(tmp))->scenario_sha256;
   EXPECT_EQ(h1, tw->scenario_sha256);
   { std::ofstream(tmp, std::ios::app) << "# changed\n"; }
@@ -207,7 +211,7 @@ TEST(ScenarioBuild, BundledScenariosBuildAndHashTracksContent) {
 TEST(ScenarioBuild, SdfOfWorldHasRightSigns) {
   auto w = build_world(load_scenario(std::string(PLIANT_SOURCE_ROOT) + "/configs/triple_wall.yaml"));
   const SignedDistanceField& sdf = w->sdf();
-  EXPECT_LT(sdf.distance({0.088, 0.128, 0.12}), 0.0);                 // inside wall1
+  EXPECT_LT(sdf.distance({0.088, 0.128, 0.12}), 0.0);                          // inside wall1
   EXPECT_NEAR(sdf.distance({0.088, 0.128 + 0.008 + 0.02, 0.12}), 0.02, 1e-3);  // 2 cm in front of it
 }
 

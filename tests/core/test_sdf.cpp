@@ -1,11 +1,6 @@
 // test_sdf.cpp — squared EDT vs brute force, SDFs of analytic primitives and of a closed mesh
 // (EDT-only vs FCL-refined vs analytic), union rules, interpolation, gradient and error paths.
-#include "pliant/core/error.h"
-#include "pliant/core/sdf.h"
-
 #include <gtest/gtest.h>
-
-#include "../support/uv_sphere.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -16,6 +11,10 @@
 #include <memory>
 #include <random>
 #include <vector>
+
+#include "../support/uv_sphere.h"
+#include "pliant/core/error.h"
+#include "pliant/core/sdf.h"
 
 namespace pliant::core {
 namespace {
@@ -74,7 +73,6 @@ Eigen::Isometry3d make_pose(double angle, const Eigen::Vector3d& axis, const Eig
   pose.translation() = t;
   return pose;
 }
-
 
 /// Exact point-triangle distance (Ericson, Real-Time Collision Detection §5.1.5).
 double point_triangle_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,

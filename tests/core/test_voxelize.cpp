@@ -1,16 +1,9 @@
 // test_voxelize.cpp — solid voxelization of primitives (against analytic counts and per-voxel
 // references), of meshes (cube mesh == box primitive, closed vs holey sphere), the winding-number
 // inside test, the speed of the mesh voxelizer, and voxelize_body (rigid-body points and cores).
-#include "pliant/core/error.h"
-#include "pliant/core/mesh_io.h"
-#include "pliant/core/voxelize.h"
-
 #include <gtest/gtest.h>
 
-#include "../support/uv_sphere.h"
-
 #include <Eigen/Geometry>
-
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -19,6 +12,11 @@
 #include <memory>
 #include <string>
 #include <vector>
+
+#include "../support/uv_sphere.h"
+#include "pliant/core/error.h"
+#include "pliant/core/mesh_io.h"
+#include "pliant/core/voxelize.h"
 
 namespace {
 
@@ -78,7 +76,6 @@ std::shared_ptr<const TriangleMesh> cube_mesh(double edge) {
   return load_mesh(data_path("cube.obj"), opt);
 }
 
-
 double mesh_volume(const TriangleMesh& m) {
   double v = 0.0;
   for (const Eigen::Vector3i& f : m.faces)
@@ -110,7 +107,8 @@ TEST(VoxelizePrimitive, AxisAlignedBoxOnVoxelFacesIsExact) {
   // x in [-0.032, 0.048) -> i 8..17, y in [-0.040, 0.008) -> j 7..12, z in [0.016, 0.040) -> k 14..16
   for (std::size_t idx = 0; idx < m.size(); ++idx) {
     const Eigen::Vector3i ijk = g.unlinear(idx);
-    const bool expected = ijk.x() >= 8 && ijk.x() <= 17 && ijk.y() >= 7 && ijk.y() <= 12 && ijk.z() >= 14 && ijk.z() <= 16;
+    const bool expected =
+        ijk.x() >= 8 && ijk.x() <= 17 && ijk.y() >= 7 && ijk.y() <= 12 && ijk.z() >= 14 && ijk.z() <= 16;
     ASSERT_EQ(m[idx] != 0, expected) << ijk.transpose();
   }
 }
@@ -118,7 +116,8 @@ TEST(VoxelizePrimitive, AxisAlignedBoxOnVoxelFacesIsExact) {
 TEST(VoxelizePrimitive, RotatedTranslatedBoxMatchesAnalytic) {
   const GridSpec g = make_grid(-0.1, 0.004, 50);
   const Eigen::Vector3d size(0.1, 0.06, 0.04);
-  const ShapeInstance box{Shape::box(size), make_pose(Eigen::Vector3d(0.011, -0.007, 0.013), 0.5, Eigen::Vector3d(1, 2, 3))};
+  const ShapeInstance box{Shape::box(size),
+                          make_pose(Eigen::Vector3d(0.011, -0.007, 0.013), 0.5, Eigen::Vector3d(1, 2, 3))};
   const Eigen::Matrix3d rt = box.pose.rotation().transpose();
   const Eigen::Vector3d t = box.pose.translation();
   const Mask ref = reference_mask(g, [&](const Eigen::Vector3d& c) {
@@ -217,7 +216,7 @@ TEST(VoxelizeMesh, CubeMeshEqualsBoxPrimitive) {
   const GridSpec g = make_grid(-0.1, 0.004, 50);
   const auto mesh = cube_mesh(0.08);
   const std::vector<Eigen::Isometry3d> poses = {
-      Eigen::Isometry3d::Identity(),                                                  // faces on voxel faces
+      Eigen::Isometry3d::Identity(),                                                     // faces on voxel faces
       make_pose(Eigen::Vector3d(0.001, -0.003, 0.0025), 0.0, Eigen::Vector3d::UnitZ()),  // faces between centres
       make_pose(Eigen::Vector3d(0.0031, -0.0127, 0.0059), 0.7, Eigen::Vector3d(1, -2, 0.5)),
       make_pose(Eigen::Vector3d(-0.01, 0.005, 0.0), M_PI / 4, Eigen::Vector3d::UnitZ()),
@@ -242,7 +241,8 @@ TEST(VoxelizeMesh, EveryCubeFormatGivesTheSameVoxels) {
   const GridSpec g = make_grid(-0.8, 0.05, 32);
   const Mask ref = voxelize_solid(ShapeInstance{Shape::box(Eigen::Vector3d::Ones()), Eigen::Isometry3d::Identity()}, g);
   for (const char* name : {"cube.obj", "cube_ascii.stl", "cube_binary.stl", "cube.ply", "cube.off"}) {
-    const Mask m = voxelize_solid(ShapeInstance{Shape::from_mesh(load_mesh(data_path(name))), Eigen::Isometry3d::Identity()}, g);
+    const Mask m =
+        voxelize_solid(ShapeInstance{Shape::from_mesh(load_mesh(data_path(name))), Eigen::Isometry3d::Identity()}, g);
     EXPECT_EQ(differences(m, ref), 0u) << name;
   }
   EXPECT_EQ(count(ref), 20u * 20u * 20u);
@@ -370,7 +370,8 @@ TEST(VoxelizeMesh, PointInsideWindingNumber) {
   EXPECT_FALSE(point_inside(c, Eigen::Vector3d(0.0401, 0.03, -0.03)));
   auto flipped = std::make_shared<TriangleMesh>(*cube);
   for (Eigen::Vector3i& f : flipped->faces) std::swap(f[1], f[2]);
-  EXPECT_TRUE(point_inside(ShapeInstance{Shape::from_mesh(flipped), Eigen::Isometry3d::Identity()}, Eigen::Vector3d::Zero()));
+  EXPECT_TRUE(
+      point_inside(ShapeInstance{Shape::from_mesh(flipped), Eigen::Isometry3d::Identity()}, Eigen::Vector3d::Zero()));
 }
 
 TEST(VoxelizeMesh, PointInsideAgreesWithVoxelizer) {
@@ -379,7 +380,8 @@ TEST(VoxelizeMesh, PointInsideAgreesWithVoxelizer) {
                         make_pose(Eigen::Vector3d(0.004, 0.0, -0.003), 0.2, Eigen::Vector3d::UnitY())};
   const Mask m = voxelize_solid(s, g);
   std::size_t disagree = 0;
-  for (std::size_t i = 0; i < m.size(); ++i) disagree += (m[i] != 0) != point_inside(s, g.index_to_world(g.unlinear(i)));
+  for (std::size_t i = 0; i < m.size(); ++i)
+    disagree += (m[i] != 0) != point_inside(s, g.index_to_world(g.unlinear(i)));
   EXPECT_LE(disagree, 2u);
 }
 
@@ -388,7 +390,8 @@ TEST(VoxelizeMesh, TenThousandTrianglesOnAHundredCubedGridIsAccurate) {
   const auto mesh = pliant::test::uv_sphere(0.35, 71, 71);  // 9 940 triangles
   ASSERT_GE(mesh->faces.size(), 9900u);
   const GridSpec g = make_grid(-0.4, 0.008, 100);
-  const ShapeInstance s{Shape::from_mesh(mesh), make_pose(Eigen::Vector3d(0.0013, -0.0021, 0.0007), 0.3, Eigen::Vector3d(1, 2, 3))};
+  const ShapeInstance s{Shape::from_mesh(mesh),
+                        make_pose(Eigen::Vector3d(0.0013, -0.0021, 0.0007), 0.3, Eigen::Vector3d(1, 2, 3))};
   for (int rays : {1, 3}) {
     VoxelizeConfig cfg;
     cfg.rays_per_axis = rays;

@@ -1,16 +1,16 @@
 // test_astar.cpp — Algorithm 1 returns the exact optimum of (1-p)·length + p·deformation
 // (against an independent exhaustive Dijkstra on random grids, all four hard/soft combinations),
 // statuses, and the paper's qualitative results on the bundled scenarios (Pareto sweeps).
-#include "pliant/core/error.h"
-#include "pliant/planners/astar.h"
-#include "pliant/planners/register.h"
-#include "pliant/planners/sweep.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <queue>
 #include <random>
+
+#include "pliant/core/error.h"
+#include "pliant/planners/astar.h"
+#include "pliant/planners/register.h"
+#include "pliant/planners/sweep.h"
 
 using namespace pliant;
 using namespace pliant::core;
@@ -144,8 +144,7 @@ TEST_P(AStarOptimality, MatchesExhaustiveDijkstra) {
   (void)unsolved;
 }
 
-INSTANTIATE_TEST_SUITE_P(HardSoft, AStarOptimality,
-                         ::testing::Combine(::testing::Bool(), ::testing::Bool()),
+INSTANTIATE_TEST_SUITE_P(HardSoft, AStarOptimality, ::testing::Combine(::testing::Bool(), ::testing::Bool()),
                          [](const auto& info) {
                            return std::string(std::get<0>(info.param) ? "HardRobot" : "SoftRobot") +
                                   (std::get<1>(info.param) ? "HardEnv" : "SoftEnv");
@@ -220,7 +219,8 @@ void expect_monotone(const planners::SweepResult& r) {
 class ScenarioSweeps : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ScenarioSweeps, ParetoMonotoneInEveryVariant) {
-  for (const std::string variant : {"hard_robot_soft_env", "soft_robot_soft_env", "soft_robot_hard_env", "hard_robot_hard_env"}) {
+  for (const std::string variant :
+       {"hard_robot_soft_env", "soft_robot_soft_env", "soft_robot_hard_env", "hard_robot_hard_env"}) {
     SCOPED_TRACE(GetParam() + " / " + variant);
     auto w = bundled(GetParam(), variant);
     const auto r = sweep(*w);

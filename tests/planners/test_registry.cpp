@@ -1,16 +1,16 @@
 // test_registry.cpp — the by-name registry, typed parameters, and the `direct` planner on the
 // bundled scenarios (conformance: solved paths start/end at the query and every waypoint is feasible).
-#include "pliant/core/error.h"
-#include "pliant/core/planner.h"
-#include "pliant/core/trajectory.h"
-#include "pliant/planners/register.h"
-#include "pliant/sim_validator/tet_mesh.h"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <map>
+
+#include "pliant/core/error.h"
+#include "pliant/core/planner.h"
+#include "pliant/core/trajectory.h"
+#include "pliant/planners/register.h"
+#include "pliant/sim_validator/tet_mesh.h"
 
 using namespace pliant;
 using namespace pliant::core;
@@ -136,9 +136,9 @@ TEST(DirectPlanner, RotatesAndStaysDeterministic) {
   }
   // no robot point moves more than one voxel between samples
   for (std::size_t i = 1; i < a.waypoints.size(); ++i) {
-    const double d = (a.waypoints[i].pose.position - a.waypoints[i - 1].pose.position).norm() +
-                     world->robot.radius() *
-                         a.waypoints[i].pose.orientation.angularDistance(a.waypoints[i - 1].pose.orientation);
+    const double d =
+        (a.waypoints[i].pose.position - a.waypoints[i - 1].pose.position).norm() +
+        world->robot.radius() * a.waypoints[i].pose.orientation.angularDistance(a.waypoints[i - 1].pose.orientation);
     EXPECT_LE(d, 0.008 + 1e-9);
   }
 }

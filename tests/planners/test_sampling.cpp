@@ -1,27 +1,27 @@
 // test_sampling.cpp — Eq. 2 gradient (against finite differences of a smooth test cost, and as a
 // descent direction of the real cost), virtual padding at the chasm entrance, and the 6-DOF
 // planners on the wall scenario: feasibility, reproducibility, statuses, smoothing.
+#include <gtest/gtest.h>
+#include <ompl/base/PlannerData.h>
+#include <ompl/base/ProblemDefinition.h>
+
+#include <cmath>
+#include <random>
+
+#include "../../planners/src/trrt.h"
 #include "pliant/core/error.h"
 #include "pliant/core/gradient.h"
 #include "pliant/core/trajectory.h"
 #include "pliant/planners/register.h"
-
-#include "../../planners/src/trrt.h"
-
-#include <ompl/base/PlannerData.h>
-#include <ompl/base/ProblemDefinition.h>
-
-#include <gtest/gtest.h>
-
-#include <cmath>
-#include <random>
 
 using namespace pliant;
 using namespace pliant::core;
 
 namespace {
 
-double phi(const Eigen::Vector3d& x) { return std::sin(3 * x.x()) * std::cos(2 * x.y()) + x.z() * x.z() + x.x() * x.y(); }
+double phi(const Eigen::Vector3d& x) {
+  return std::sin(3 * x.x()) * std::cos(2 * x.y()) + x.z() * x.z() + x.x() * x.y();
+}
 Eigen::Vector3d grad_phi(const Eigen::Vector3d& x) {
   return {3 * std::cos(3 * x.x()) * std::cos(2 * x.y()) + x.y(), -2 * std::sin(3 * x.x()) * std::sin(2 * x.y()) + x.x(),
           2 * x.z()};
@@ -70,8 +70,12 @@ TEST(Eq2Gradient, TransposeJacobianMatchesFiniteDifferences) {
     const double h = 1e-6;
     for (int k = 0; k < 3; ++k) {
       const Eigen::Vector3d e = Eigen::Vector3d::Unit(k) * h;
-      const double dv = (f(apply_twist(pose, e, Eigen::Vector3d::Zero())) - f(apply_twist(pose, -e, Eigen::Vector3d::Zero()))) / (2 * h);
-      const double dw = (f(apply_twist(pose, Eigen::Vector3d::Zero(), e)) - f(apply_twist(pose, Eigen::Vector3d::Zero(), -e))) / (2 * h);
+      const double dv =
+          (f(apply_twist(pose, e, Eigen::Vector3d::Zero())) - f(apply_twist(pose, -e, Eigen::Vector3d::Zero()))) /
+          (2 * h);
+      const double dw =
+          (f(apply_twist(pose, Eigen::Vector3d::Zero(), e)) - f(apply_twist(pose, Eigen::Vector3d::Zero(), -e))) /
+          (2 * h);
       EXPECT_NEAR(g.force[k], dv, 1e-5 * std::max(1.0, std::abs(dv)));
       EXPECT_NEAR(g.torque[k], dw, 1e-5 * std::max(1.0, std::abs(dw)));
     }
@@ -144,7 +148,8 @@ TEST_P(SamplingPlanners, SolveTheWallFeasiblyAndReproducibly) {
     through_wall |= wp.cost > 0;  // the cube is bigger than both holes
     if (i) {
       const auto& pv = a.waypoints[i - 1].pose;
-      const double d = (wp.pose.position - pv.position).norm() + r * wp.pose.orientation.angularDistance(pv.orientation);
+      const double d =
+          (wp.pose.position - pv.position).norm() + r * wp.pose.orientation.angularDistance(pv.orientation);
       EXPECT_LE(d, 0.5 * w->grid->spec().resolution + 1e-9);
     }
   }
@@ -227,7 +232,8 @@ TEST(SamplingPlannersTree, PlannerDataEdgesCarryTheCostChange) {
   pdef->setStartAndGoalStates(start, goal, 1e-9);
   planner->setProblemDefinition(pdef);
   planner->setup();
-  ASSERT_EQ(planner->solve(ompl::base::timedPlannerTerminationCondition(60.0)), ompl::base::PlannerStatus::EXACT_SOLUTION);
+  ASSERT_EQ(planner->solve(ompl::base::timedPlannerTerminationCondition(60.0)),
+            ompl::base::PlannerStatus::EXACT_SOLUTION);
   ompl::base::PlannerData data(cs->si);
   planner->getPlannerData(data);
   ASSERT_GT(data.numEdges(), 2u);

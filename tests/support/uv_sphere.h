@@ -1,10 +1,10 @@
 // uv_sphere.h — test/benchmark helper: a closed UV-sphere triangle mesh.
 #pragma once
 
-#include "pliant/core/shape.h"
-
 #include <cmath>
 #include <memory>
+
+#include "pliant/core/shape.h"
 
 namespace pliant::test {
 

@@ -1,20 +1,19 @@
 // bench.cpp — `pliant bench astar`: planning time of the astar planner per bundled scenario and
 // hard/soft variant (median over p ∈ {0, 0.01, 0.5, 1}), and the full 101-value p sweep.
-#include "commands.h"
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <sstream>
+#include <thread>
 
+#include "commands.h"
 #include "pliant/core/error.h"
 #include "pliant/core/scenario.h"
 #include "pliant/core/trajectory.h"
 #include "pliant/planners/astar.h"
 #include "pliant/planners/bench_sampling.h"
 #include "pliant/planners/sweep.h"
-
-#include <algorithm>
-#include <cmath>
-#include <map>
-#include <sstream>
-#include <cstdio>
-#include <thread>
 
 namespace pliant::tools {
 
@@ -29,7 +28,9 @@ int run_bench_astar(const BenchOptions& o) {
   const std::vector<double> ps = {0.0, 0.01, 0.5, 1.0};
   std::printf("astar planning time, best of %d runs per value; sweep = 101 values of p on %u threads\n\n", o.repeat,
               std::max(1u, std::thread::hardware_concurrency()));
-  std::printf("| scenario | variant | states | p=0 (s) | p=0.01 (s) | p=0.5 (s) | p=1 (s) | median (s) | expansions p=0.5 | sweep 101 p (s) |\n");
+  std::printf(
+      "| scenario | variant | states | p=0 (s) | p=0.01 (s) | p=0.5 (s) | p=1 (s) | median (s) | expansions p=0.5 | "
+      "sweep 101 p (s) |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   for (const std::string& path : scenarios) {
     const ScenarioConfig base = load_scenario(path);
@@ -137,7 +138,8 @@ int run_bench_sampling(const SamplingBenchOptions& o) {
     std::fprintf(stderr, "%-26s run %3u  %s  %.3f s\n", label.c_str(), run, solved ? "solved" : "FAILED", t);
   };
   if (req.configs.empty())
-    throw Error(format_error("--only", o.only.empty() ? "" : o.only.front(), "no planner selected (trrt, gradient_trrt, ompl_trrt)"));
+    throw Error(format_error("--only", o.only.empty() ? "" : o.only.front(),
+                             "no planner selected (trrt, gradient_trrt, ompl_trrt)"));
   const auto runs = planners::run_sampling_bench(req);
 
   std::ostringstream md, csv;

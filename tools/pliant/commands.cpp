@@ -1,6 +1,18 @@
 // commands.cpp — implementations of `pliant inspect`, `pliant plan` and `pliant planners`.
 #include "commands.h"
 
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
 #include "pliant/core/error.h"
 #include "pliant/core/image.h"
 #include "pliant/core/scenario.h"
@@ -9,19 +21,6 @@
 #include "pliant/planners/register.h"
 #include "pliant/planners/sweep.h"
 #include "plot.h"
-
-#include <unistd.h>
-
-#include <nlohmann/json.hpp>
-
-#include <chrono>
-#include <cmath>
-#include <cstdio>
-#include <filesystem>
-#include <map>
-#include <fstream>
-#include <mutex>
-#include <sstream>
 
 namespace pliant::tools {
 
@@ -49,8 +48,10 @@ std::string fmt_cost(double c) {
 
 std::string fmt_material(const Material& m) {
   char buf[96];
-  if (std::isnan(m.sensitivity)) std::snprintf(buf, sizeof buf, "D=%.3g S=forbidden", m.deformability);
-  else std::snprintf(buf, sizeof buf, "D=%.3g S=%.4g", m.deformability, m.sensitivity);
+  if (std::isnan(m.sensitivity))
+    std::snprintf(buf, sizeof buf, "D=%.3g S=forbidden", m.deformability);
+  else
+    std::snprintf(buf, sizeof buf, "D=%.3g S=%.4g", m.deformability, m.sensitivity);
   return buf;
 }
 
@@ -128,8 +129,9 @@ int run_inspect(const InspectOptions& o) {
   if (per_material.size() > 12) std::printf("  (%zu distinct materials: padding or profiles)\n", per_material.size());
   std::printf("objects      %zu\n", w.objects.size());
   for (const auto& ob : w.objects)
-    std::printf("  %-18s %-8s %-24s %zu voxels%s\n", ob.name.c_str(), ob.kind.c_str(), fmt_material(ob.material).c_str(),
-                ob.voxels, ob.padding_voxels ? (", " + std::to_string(ob.padding_voxels) + " padding").c_str() : "");
+    std::printf("  %-18s %-8s %-24s %zu voxels%s\n", ob.name.c_str(), ob.kind.c_str(),
+                fmt_material(ob.material).c_str(), ob.voxels,
+                ob.padding_voxels ? (", " + std::to_string(ob.padding_voxels) + " padding").c_str() : "");
   std::printf("robot        %zu points, radius %.4g m\n", w.robot.size(), w.robot.radius());
   for (const auto& g : w.robot.groups())
     std::printf("  material   %-28s %zu points\n", fmt_material(g.material).c_str(), g.end - g.begin);
@@ -138,8 +140,9 @@ int run_inspect(const InspectOptions& o) {
   std::printf("goal         [%.4g, %.4g, %.4g] cost %s\n", w.config.goal.position.x(), w.config.goal.position.y(),
               w.config.goal.position.z(), fmt_cost(c_goal).c_str());
   if (sdf) std::printf("sdf          range [%.4g, %.4g] m\n", sdf_min, sdf_max);
-  std::printf("build        total %.3f s (meshes %.3f, voxelize %.3f, materials %.3f, robot %.3f, cost %.3f), sdf %.3f s\n",
-              build_s, w.times.meshes, w.times.voxelize, w.times.materials, w.times.robot, w.times.cost_field, sdf_s);
+  std::printf(
+      "build        total %.3f s (meshes %.3f, voxelize %.3f, materials %.3f, robot %.3f, cost %.3f), sdf %.3f s\n",
+      build_s, w.times.meshes, w.times.voxelize, w.times.materials, w.times.robot, w.times.cost_field, sdf_s);
   std::printf("cost kernel  %s\n", CostField::simd_available() ? "avx2" : "scalar");
 
   if (slice) {
@@ -148,7 +151,7 @@ int run_inspect(const InspectOptions& o) {
     std::string out = o.slice_out;
     if (out.empty()) out = w.config.name + "_slice_" + std::string(1, "xyz"[slice->axis]) + ".png";
     write_png(out, im);
-    std::printf("slice        %c=%g (layer %d) -> %s (%dx%d: D | S | SDF)\n", "xyz"[slice->axis], slice->value, layer,
+    std::printf("slice        %c=%g (layer %d) -> %s (%dx%d: D | S | SDF)\n", "xyz"[slice->axis], slice -> value, layer,
                 out.c_str(), im.width, im.height);
   }
   if (!o.json_out.empty()) {
@@ -165,7 +168,8 @@ int run_inspect(const InspectOptions& o) {
                  {"forbidden", nan_voxels}};
     json objs = json::array();
     for (const auto& ob : w.objects)
-      objs.push_back({{"name", ob.name}, {"kind", ob.kind}, {"voxels", ob.voxels}, {"padding_voxels", ob.padding_voxels}});
+      objs.push_back(
+          {{"name", ob.name}, {"kind", ob.kind}, {"voxels", ob.voxels}, {"padding_voxels", ob.padding_voxels}});
     j["objects"] = objs;
     j["robot"] = {{"points", w.robot.size()}, {"radius", w.robot.radius()}};
     j["start_cost"] = jnum(c_start);
@@ -183,8 +187,7 @@ int run_plan(const PlanOptions& o) {
   std::map<std::string, std::string> sets;
   for (const auto& kv : o.sets) {
     const auto eq = kv.find('=');
-    if (eq == std::string::npos || eq == 0)
-      throw Error(format_error("--set", kv, "expected key=value"));
+    if (eq == std::string::npos || eq == 0) throw Error(format_error("--set", kv, "expected key=value"));
     sets[kv.substr(0, eq)] = kv.substr(eq + 1);
   }
   ScenarioConfig cfg = load_scenario(o.scenario, o.variant);
@@ -308,8 +311,8 @@ int run_sweep(const SweepOptions& o) {
               title.c_str(), r.runs.size(), r.classes.size(), r.wall_time, r.lattice_time, build_s);
   std::printf("%-6s %-8s %-12s %-12s %-12s %s\n", "class", "pareto", "length", "length_m", "deformation", "p range");
   for (const auto& c : r.classes)
-    std::printf("C%-5d %-8s %-12.4f %-12.4f %-12.6g %g..%g (%zu runs)\n", c.id, c.pareto ? "yes" : "no",
-                c.length_steps, c.length_m, c.deformation, c.p_min, c.p_max, c.runs);
+    std::printf("C%-5d %-8s %-12.4f %-12.4f %-12.6g %g..%g (%zu runs)\n", c.id, c.pareto ? "yes" : "no", c.length_steps,
+                c.length_m, c.deformation, c.p_min, c.p_max, c.runs);
   std::size_t unsolved = 0;
   for (const auto& run : r.runs) unsolved += run.status != PlanStatus::Solved;
   if (unsolved) std::printf("unsolved     %zu runs (see the status column)\n", unsolved);
@@ -331,9 +334,15 @@ int run_sweep(const SweepOptions& o) {
     csv << "p,status,length_steps,length_m,deformation,expansions,plan_s,class,pareto\n";
     for (const auto& run : r.runs) {
       const bool pareto = run.path_class >= 0 && r.classes[std::size_t(run.path_class)].pareto;
-      runs.push_back({{"p", run.p}, {"status", to_string(run.status)}, {"length_steps", run.length_steps},
-                      {"length_m", run.length_m}, {"deformation", run.deformation}, {"expansions", run.expansions},
-                      {"plan_s", run.plan_time}, {"class", run.path_class}, {"pareto", pareto}});
+      runs.push_back({{"p", run.p},
+                      {"status", to_string(run.status)},
+                      {"length_steps", run.length_steps},
+                      {"length_m", run.length_m},
+                      {"deformation", run.deformation},
+                      {"expansions", run.expansions},
+                      {"plan_s", run.plan_time},
+                      {"class", run.path_class},
+                      {"pareto", pareto}});
       char line[256];
       std::snprintf(line, sizeof line, "%.6g,%s,%.6f,%.6f,%.6f,%.0f,%.6f,%d,%d\n", run.p, to_string(run.status),
                     run.length_steps, run.length_m, run.deformation, run.expansions, run.plan_time, run.path_class,
@@ -345,10 +354,17 @@ int run_sweep(const SweepOptions& o) {
     for (const auto& c : r.classes) {
       json wps = json::array();
       for (const auto& w : c.waypoints)
-        wps.push_back({{"position", {w.pose.position.x(), w.pose.position.y(), w.pose.position.z()}}, {"cost", w.cost}});
-      classes.push_back({{"id", c.id}, {"length_steps", c.length_steps}, {"length_m", c.length_m},
-                         {"deformation", c.deformation}, {"p_min", c.p_min}, {"p_max", c.p_max}, {"runs", c.runs},
-                         {"pareto", c.pareto}, {"waypoints", wps}});
+        wps.push_back(
+            {{"position", {w.pose.position.x(), w.pose.position.y(), w.pose.position.z()}}, {"cost", w.cost}});
+      classes.push_back({{"id", c.id},
+                         {"length_steps", c.length_steps},
+                         {"length_m", c.length_m},
+                         {"deformation", c.deformation},
+                         {"p_min", c.p_min},
+                         {"p_max", c.p_max},
+                         {"runs", c.runs},
+                         {"pareto", c.pareto},
+                         {"waypoints", wps}});
       if (c.pareto) front.push_back(c.id);
     }
     j["classes"] = classes;

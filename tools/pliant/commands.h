@@ -11,20 +11,20 @@ namespace pliant::tools {
 struct InspectOptions {
   std::string scenario;
   std::string variant;
-  std::string slice;        ///< "z=0.1" (world metres), empty = none
-  std::string slice_out;    ///< PNG path (default: <scenario name>_slice_<axis>.png)
-  std::string json_out;     ///< write the report as JSON
+  std::string slice;      ///< "z=0.1" (world metres), empty = none
+  std::string slice_out;  ///< PNG path (default: <scenario name>_slice_<axis>.png)
+  std::string json_out;   ///< write the report as JSON
   bool no_sdf = false;
 };
 
 struct PlanOptions {
   std::string scenario;
   std::string variant;
-  std::string planner;                  ///< empty = scenario's planner.name
-  std::vector<std::string> sets;        ///< key=value
+  std::string planner;            ///< empty = scenario's planner.name
+  std::vector<std::string> sets;  ///< key=value
   std::optional<unsigned long long> seed;
   std::optional<double> time_limit;
-  std::string output;                   ///< trajectory JSON path, empty = none
+  std::string output;  ///< trajectory JSON path, empty = none
 };
 
 struct SweepOptions {
@@ -32,8 +32,8 @@ struct SweepOptions {
   std::string variant;
   std::string p_range = "0:1:0.01";
   std::vector<std::string> sets;
-  std::string output;                   ///< prefix: writes PREFIX.json and PREFIX.csv
-  std::string plot;                     ///< PNG path, empty = none
+  std::string output;  ///< prefix: writes PREFIX.json and PREFIX.csv
+  std::string plot;    ///< PNG path, empty = none
   unsigned threads = 0;
   bool quiet = false;
 };
@@ -49,20 +49,20 @@ struct SamplingBenchOptions {
   std::string variant;
   unsigned runs = 30;
   double time_limit = 60.0;
-  std::vector<std::string> sets;   ///< applied to every configuration
-  std::string output;              ///< prefix: PREFIX.md, PREFIX.csv, PREFIX.log (OMPL)
-  std::vector<std::string> only;   ///< run only these planners (trrt, gradient_trrt, ompl_trrt)
+  std::vector<std::string> sets;  ///< applied to every configuration
+  std::string output;             ///< prefix: PREFIX.md, PREFIX.csv, PREFIX.log (OMPL)
+  std::vector<std::string> only;  ///< run only these planners (trrt, gradient_trrt, ompl_trrt)
 };
 
 /// @brief `pliant validate TRAJ --server HOST:PORT`: replay a trajectory on a pliant-validator.
 struct ValidateOptions {
   std::string trajectory;
-  std::string server;                 ///< HOST:PORT
-  std::string scenario;               ///< scenario path as the server sees it (default: the trajectory's)
-  std::string variant;                ///< variant the trajectory was planned with
-  std::vector<std::string> sets;      ///< simulation settings key=value
-  double timeout = 0.0;               ///< seconds, 0 = the server's limit
-  std::string output;                 ///< validation result JSON
+  std::string server;             ///< HOST:PORT
+  std::string scenario;           ///< scenario path as the server sees it (default: the trajectory's)
+  std::string variant;            ///< variant the trajectory was planned with
+  std::vector<std::string> sets;  ///< simulation settings key=value
+  double timeout = 0.0;           ///< seconds, 0 = the server's limit
+  std::string output;             ///< validation result JSON
   bool quiet = false;
 };
 

@@ -1,14 +1,12 @@
 // main.cpp — the `pliant` command line: argument parsing and the one-line error policy.
 // Every failure prints exactly one line "pliant: error: ..." on stderr and exits non-zero.
-#include "commands.h"
-
-#include "pliant/core/error.h"
-
 #include <CLI/CLI.hpp>
-
 #include <cstdio>
 #include <iostream>
 #include <string>
+
+#include "commands.h"
+#include "pliant/core/error.h"
 
 namespace {
 /// Error text as a single line (assimp and YAML messages may contain newlines).
@@ -78,7 +76,8 @@ int main(int argc, char** argv) {
   bench_sampling->add_option("--set", sbo.sets, "parameter key=value for every configuration (repeatable)");
   bench_sampling->add_option("--variant", sbo.variant, "apply one of the scenario's variants");
   bench_sampling->add_option("--only", sbo.only, "run only these planners (trrt, gradient_trrt, ompl_trrt)");
-  bench_sampling->add_option("-o,--output", sbo.output, "prefix: writes PREFIX.md, PREFIX.csv and PREFIX.log (OMPL log)");
+  bench_sampling->add_option("-o,--output", sbo.output,
+                             "prefix: writes PREFIX.md, PREFIX.csv and PREFIX.log (OMPL log)");
 
   ValidateOptions vo;
   auto* validate = app.add_subcommand("validate", "replay a trajectory on a running pliant-validator (Bullet)");

@@ -24,8 +24,10 @@ void disc(Image& im, int cx, int cy, int rad, const std::uint8_t* c) {
 }
 std::string num(double v) {
   char buf[32];
-  if (std::abs(v) >= 100 || v == std::floor(v)) std::snprintf(buf, sizeof buf, "%.0f", v);
-  else std::snprintf(buf, sizeof buf, "%.3g", v);
+  if (std::abs(v) >= 100 || v == std::floor(v))
+    std::snprintf(buf, sizeof buf, "%.0f", v);
+  else
+    std::snprintf(buf, sizeof buf, "%.3g", v);
   return buf;
 }
 /// "nice" axis maximum and tick step
@@ -79,8 +81,8 @@ Image plot_pareto(const planners::SweepResult& sweep, const std::string& title) 
   for (std::size_t i = 1; i < front.size(); ++i)
     line(im, px(front[i - 1]->length_steps), py(front[i - 1]->deformation), px(front[i]->length_steps),
          py(front[i]->deformation), 120, 120, 120);
-  static const std::uint8_t palette[8][3] = {{214, 39, 40},  {31, 119, 180}, {44, 160, 44},  {148, 103, 189},
-                                             {255, 127, 14}, {23, 190, 207}, {140, 86, 75},  {227, 119, 194}};
+  static const std::uint8_t palette[8][3] = {{214, 39, 40},  {31, 119, 180}, {44, 160, 44}, {148, 103, 189},
+                                             {255, 127, 14}, {23, 190, 207}, {140, 86, 75}, {227, 119, 194}};
   int legend_y = T;
   for (const auto& c : sweep.classes) {
     const std::uint8_t* col = palette[std::size_t(c.id) % 8];

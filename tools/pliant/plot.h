@@ -1,10 +1,10 @@
 // plot.h — PNG plot of a Pareto sweep: length vs deformation, path classes labelled.
 #pragma once
 
+#include <string>
+
 #include "pliant/core/image.h"
 #include "pliant/planners/sweep.h"
-
-#include <string>
 
 namespace pliant::tools {
 

@@ -5,13 +5,13 @@
 // run time) does 8 points per step; NaN short-circuits evaluation after every block.
 #pragma once
 
-#include "pliant/core/grid.h"
-#include "pliant/core/robot.h"
-
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <memory>
 #include <vector>
+
+#include "pliant/core/grid.h"
+#include "pliant/core/robot.h"
 
 namespace pliant::core {
 
@@ -25,7 +25,7 @@ const char* to_string(OutsidePolicy p);
 
 /// @brief Precomputed per-material Eq. 1 cost over an environment grid for one robot.
 class CostField {
-public:
+ public:
   CostField() = default;
   CostField(std::shared_ptr<const VoxelGrid> env, const RobotModel& robot,
             OutsidePolicy outside = OutsidePolicy::Infeasible);
@@ -51,13 +51,13 @@ public:
   /// @brief Force the scalar kernel (tests compare both paths).
   void set_force_scalar(bool v) { force_scalar_ = v; }
 
-private:
+ private:
   GridSpec spec_;
   RobotModel robot_;
   OutsidePolicy outside_ = OutsidePolicy::Infeasible;
   std::shared_ptr<const VoxelGrid> env_;  // shared, immutable; used by evaluate_reference
-  std::vector<float> table_;            // groups × voxels
-  std::vector<float> outside_value_;    // per group
+  std::vector<float> table_;              // groups × voxels
+  std::vector<float> outside_value_;      // per group
   bool force_scalar_ = false;
 };
 

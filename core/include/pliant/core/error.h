@@ -10,7 +10,7 @@ namespace pliant::core {
 
 /// @brief Configuration / input error. what() is one line: "FILE: FIELD: problem".
 class Error : public std::runtime_error {
-public:
+ public:
   using std::runtime_error::runtime_error;
 };
 

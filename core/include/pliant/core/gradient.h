@@ -8,11 +8,11 @@
 // direction of the deformation cost (GradienT-RRT steps along it).
 #pragma once
 
-#include "pliant/core/scenario.h"
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <vector>
+
+#include "pliant/core/scenario.h"
 
 namespace pliant::core {
 

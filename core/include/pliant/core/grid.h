@@ -38,7 +38,8 @@ struct GridSpec {
     return origin + (ijk.cast<double>() + Eigen::Vector3d::Constant(0.5)) * resolution;
   }
   std::size_t linear(const Eigen::Vector3i& ijk) const {
-    return std::size_t(ijk.x()) + std::size_t(dims.x()) * (std::size_t(ijk.y()) + std::size_t(dims.y()) * std::size_t(ijk.z()));
+    return std::size_t(ijk.x()) +
+           std::size_t(dims.x()) * (std::size_t(ijk.y()) + std::size_t(dims.y()) * std::size_t(ijk.z()));
   }
   Eigen::Vector3i unlinear(std::size_t idx) const {
     const std::size_t nx = std::size_t(dims.x()), ny = std::size_t(dims.y());
@@ -50,7 +51,7 @@ struct GridSpec {
 /// @brief Per-voxel deformability D in [0,1] and sensitivity S (>=0, +inf allowed, NaN = forbidden),
 /// stored as a structure of arrays. Free space is D=1, S=0.
 class VoxelGrid {
-public:
+ public:
   VoxelGrid() = default;
   explicit VoxelGrid(const GridSpec& spec) : spec_(spec), d_(spec.size(), 1.0f), s_(spec.size(), 0.0f) {}
 
@@ -59,7 +60,10 @@ public:
 
   float deformability(std::size_t i) const { return d_[i]; }
   float sensitivity(std::size_t i) const { return s_[i]; }
-  void set(std::size_t i, float d, float s) { d_[i] = d; s_[i] = s; }
+  void set(std::size_t i, float d, float s) {
+    d_[i] = d;
+    s_[i] = s;
+  }
 
   /// @brief A voxel is occupied unless it is exactly free space (D==1 and S==0).
   bool occupied(std::size_t i) const { return !(d_[i] == 1.0f && s_[i] == 0.0f); }
@@ -71,7 +75,7 @@ public:
 
   std::size_t memory_bytes() const { return (d_.capacity() + s_.capacity()) * sizeof(float); }
 
-private:
+ private:
   GridSpec spec_;
   std::vector<float> d_;
   std::vector<float> s_;

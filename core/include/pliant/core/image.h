@@ -1,12 +1,12 @@
 // image.h — RGB images, colour maps and a PNG writer (zlib), for grid slices (`pliant inspect --slice`).
 #pragma once
 
-#include "pliant/core/grid.h"
-#include "pliant/core/sdf.h"
-
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include "pliant/core/grid.h"
+#include "pliant/core/sdf.h"
 
 namespace pliant::core {
 
@@ -39,6 +39,7 @@ struct SliceRequest {
 
 /// @brief Three panels side by side: D (grey, black = rigid, white = free), S (heat, NaN magenta,
 /// +inf dark red), SDF (blue inside, red outside, contour at 0). Returns the voxel layer used.
-Image render_slice(const VoxelGrid& grid, const SignedDistanceField* sdf, const SliceRequest& req, int* layer = nullptr);
+Image render_slice(const VoxelGrid& grid, const SignedDistanceField* sdf, const SliceRequest& req,
+                   int* layer = nullptr);
 
 }  // namespace pliant::core

@@ -1,10 +1,10 @@
 // mesh_io.h — loading triangle meshes with assimp (OBJ, STL, PLY, OFF, DAE, glTF/GLB, ...).
 #pragma once
 
-#include "pliant/core/shape.h"
-
 #include <memory>
 #include <string>
+
+#include "pliant/core/shape.h"
 
 namespace pliant::core {
 

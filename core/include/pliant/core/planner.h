@@ -6,13 +6,13 @@
 // interface; runtime plugins will register through one extern "C" entry point (see docs/architecture.md).
 #pragma once
 
-#include "pliant/core/scenario.h"
-
 #include <functional>
 #include <map>
 #include <memory>
 #include <string>
 #include <vector>
+
+#include "pliant/core/scenario.h"
 
 namespace pliant::core {
 
@@ -24,15 +24,15 @@ PlanStatus plan_status_from_string(const std::string& s);
 /// @brief One declared planner parameter.
 struct ParamInfo {
   std::string name;
-  std::string type;         ///< "double", "int", "bool", "string"
+  std::string type;  ///< "double", "int", "bool", "string"
   std::string default_value;
-  std::string range;        ///< "lo:hi" for numbers, "a|b|c" for choices, empty = any
+  std::string range;  ///< "lo:hi" for numbers, "a|b|c" for choices, empty = any
   std::string description;
 };
 
 /// @brief Typed, named, ranged parameters bound to a planner's members.
 class ParamSet {
-public:
+ public:
   void declare_double(const std::string& name, double* target, double def, double lo, double hi,
                       const std::string& description);
   void declare_int(const std::string& name, long long* target, long long def, long long lo, long long hi,
@@ -49,7 +49,7 @@ public:
   /// @brief Current values as text, in declaration order.
   std::vector<std::pair<std::string, std::string>> values() const;
 
-private:
+ private:
   struct Entry {
     std::function<void(const std::string&)> set;
     std::function<std::string()> get;
@@ -78,13 +78,13 @@ struct PlanResult {
   PlanStatus status = PlanStatus::NoPath;
   std::string message;
   std::vector<Waypoint> waypoints;
-  double plan_time = 0.0;                  ///< seconds
-  std::map<std::string, double> stats;     ///< e.g. expansions, states_evaluated, nodes
+  double plan_time = 0.0;               ///< seconds
+  std::map<std::string, double> stats;  ///< e.g. expansions, states_evaluated, nodes
 };
 
 /// @brief Base of every planner. Subclasses declare parameters in their constructor.
 class Planner {
-public:
+ public:
   explicit Planner(std::string name) : name_(std::move(name)) { params_.owner_ = name_; }
   virtual ~Planner() = default;
   Planner(const Planner&) = delete;
@@ -96,10 +96,10 @@ public:
   /// @brief Plan. Must be deterministic for the same request (seed included).
   virtual PlanResult solve(const PlanRequest& request) = 0;
 
-protected:
+ protected:
   ParamSet params_;
 
-private:
+ private:
   std::string name_;
 };
 
@@ -115,8 +115,7 @@ void register_planner(PlannerInfo info);
 /// @brief All registered planners, sorted by name.
 std::vector<PlannerInfo> registered_planners();
 /// @brief Create a planner by name and apply parameters. @throws Error for unknown names/params.
-std::unique_ptr<Planner> create_planner(const std::string& name,
-                                        const std::map<std::string, std::string>& params = {});
+std::unique_ptr<Planner> create_planner(const std::string& name, const std::map<std::string, std::string>& params = {});
 
 /// @brief ABI version a runtime planner plugin must report (docs/architecture.md).
 constexpr int kPlannerAbiVersion = 1;

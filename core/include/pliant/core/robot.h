@@ -3,19 +3,19 @@
 // tight loop per material (see cost.h).
 #pragma once
 
-#include "pliant/core/material.h"
-
 #include <Eigen/Core>
 #include <cstddef>
 #include <string>
 #include <vector>
+
+#include "pliant/core/material.h"
 
 namespace pliant::core {
 
 /// @brief Body-frame point set of the moving object. Each point has its own material; a rigid core
 /// (D=0) inside a soft shell is expressed by giving the core points a rigid material.
 class RobotModel {
-public:
+ public:
   /// @brief A contiguous run [begin, end) of points sharing `material`.
   struct Group {
     Material material;
@@ -26,8 +26,7 @@ public:
   RobotModel() = default;
   /// @brief Build from points and per-point materials (any order; points are regrouped by material,
   /// keeping their relative order inside a group).
-  RobotModel(const std::vector<Eigen::Vector3d>& points, const std::vector<Material>& materials,
-             double resolution);
+  RobotModel(const std::vector<Eigen::Vector3d>& points, const std::vector<Material>& materials, double resolution);
 
   std::size_t size() const { return x_.size(); }
   double resolution() const { return resolution_; }
@@ -40,7 +39,7 @@ public:
   /// @brief Radius of the smallest origin-centred ball containing all points.
   double radius() const { return radius_; }
 
-private:
+ private:
   std::vector<float> x_, y_, z_;
   std::vector<Group> groups_;
   double resolution_ = 0.0;

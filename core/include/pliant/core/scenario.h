@@ -4,21 +4,20 @@
 // environment, the robot point set and the Eq. 1 cost field.
 #pragma once
 
+#include <Eigen/Geometry>
+#include <map>
+#include <memory>
+#include <nlohmann/json_fwd.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
 #include "pliant/core/cost.h"
 #include "pliant/core/grid.h"
 #include "pliant/core/material.h"
 #include "pliant/core/robot.h"
 #include "pliant/core/sdf.h"
 #include "pliant/core/shape.h"
-
-#include <nlohmann/json_fwd.hpp>
-
-#include <Eigen/Geometry>
-#include <map>
-#include <memory>
-#include <optional>
-#include <string>
-#include <vector>
 
 namespace pliant::core {
 
@@ -52,8 +51,8 @@ struct ShapeSpec {
   Eigen::Vector3d size{0.0, 0.0, 0.0};
   double radius = 0.0;
   double height = 0.0;
-  std::string mesh;          ///< path as written (relative to the scenario file)
-  std::string mesh_resolved; ///< absolute path
+  std::string mesh;           ///< path as written (relative to the scenario file)
+  std::string mesh_resolved;  ///< absolute path
   double scale = 1.0;
 };
 
@@ -99,15 +98,15 @@ struct ValidationSection {
   std::string world = "fem";  ///< fem | classic
   double time_step = 1.0 / 240.0;
   int substeps = 4;
-  double speed = 0.05;        ///< m/s towing speed
+  double speed = 0.05;  ///< m/s towing speed
   double young_modulus = 5.0e4;
   double poisson_ratio = 0.3;
 };
 
 /// @brief Calibration section (consumed by calibration runs): measured/planned scale.
 struct CalibrationSection {
-  double scale = 1.0;           ///< measured units per Eq. 1 cost unit
-  std::string unit = "m^3";     ///< the measured unit
+  double scale = 1.0;        ///< measured units per Eq. 1 cost unit
+  std::string unit = "m^3";  ///< the measured unit
 };
 
 /// @brief A named place a path may pass through (e.g. a hole), used to classify paths in benchmarks.
@@ -118,7 +117,7 @@ struct Passage {
 
 /// @brief A parsed scenario file.
 struct ScenarioConfig {
-  std::string path;    ///< file it was read from
+  std::string path;  ///< file it was read from
   std::string name;
   std::string description;
   GridConfig grid;
@@ -161,11 +160,11 @@ struct World {
   std::shared_ptr<const VoxelGrid> grid;
   RobotModel robot;
   CostField cost;
-  std::vector<ShapeInstance> shapes;        ///< environment solids (for SDFs)
-  std::vector<std::uint8_t> occupancy;      ///< union of object interiors
+  std::vector<ShapeInstance> shapes;    ///< environment solids (for SDFs)
+  std::vector<std::uint8_t> occupancy;  ///< union of object interiors
   std::vector<ObjectStats> objects;
-  mutable BuildTimes times;  // sdf is filled when sdf() first builds it
-  std::string scenario_sha256;              ///< hash of the YAML bytes and every mesh file
+  mutable BuildTimes times;     // sdf is filled when sdf() first builds it
+  std::string scenario_sha256;  ///< hash of the YAML bytes and every mesh file
   /// @brief Combined SDF of all environment objects (built on first use).
   const SignedDistanceField& sdf() const;
   /// @brief SDF of one environment object over the whole grid.

@@ -35,24 +35,24 @@
 // - Invalid input (size mismatches, non-positive resolution or dims, bad shapes) throws pliant::core::Error.
 #pragma once
 
-#include "pliant/core/grid.h"
-#include "pliant/core/shape.h"
-
 #include <cstdint>
 #include <vector>
+
+#include "pliant/core/grid.h"
+#include "pliant/core/shape.h"
 
 namespace pliant::core {
 
 /// @brief Settings of the SDF builder.
 struct SdfConfig {
-  double exact_band = 2.0;       ///< refine |d| <= exact_band voxels with exact FCL distances
-  bool use_fcl = true;           ///< false: EDT only (voxel-centre distances)
-  float max_distance = 1e9f;     ///< clamp |d| (metres)
+  double exact_band = 2.0;    ///< refine |d| <= exact_band voxels with exact FCL distances
+  bool use_fcl = true;        ///< false: EDT only (voxel-centre distances)
+  float max_distance = 1e9f;  ///< clamp |d| (metres)
 };
 
 /// @brief Signed distance field: negative inside, positive outside, metres, sampled at voxel centres.
 class SignedDistanceField {
-public:
+ public:
   SignedDistanceField() = default;
   SignedDistanceField(const GridSpec& spec, std::vector<float> values);
 
@@ -65,7 +65,7 @@ public:
   /// @brief Gradient by central differences of the trilinear interpolant (step = resolution/2).
   Eigen::Vector3d gradient(const Eigen::Vector3d& p) const;
 
-private:
+ private:
   GridSpec spec_;
   std::vector<float> values_;
 };

@@ -29,10 +29,31 @@ struct Shape {
   double height = 0.0;
   std::shared_ptr<const TriangleMesh> mesh;
 
-  static Shape box(const Eigen::Vector3d& size) { Shape s; s.kind = Kind::Box; s.size = size; return s; }
-  static Shape sphere(double r) { Shape s; s.kind = Kind::Sphere; s.radius = r; return s; }
-  static Shape cylinder(double r, double h) { Shape s; s.kind = Kind::Cylinder; s.radius = r; s.height = h; return s; }
-  static Shape from_mesh(std::shared_ptr<const TriangleMesh> m) { Shape s; s.kind = Kind::Mesh; s.mesh = std::move(m); return s; }
+  static Shape box(const Eigen::Vector3d& size) {
+    Shape s;
+    s.kind = Kind::Box;
+    s.size = size;
+    return s;
+  }
+  static Shape sphere(double r) {
+    Shape s;
+    s.kind = Kind::Sphere;
+    s.radius = r;
+    return s;
+  }
+  static Shape cylinder(double r, double h) {
+    Shape s;
+    s.kind = Kind::Cylinder;
+    s.radius = r;
+    s.height = h;
+    return s;
+  }
+  static Shape from_mesh(std::shared_ptr<const TriangleMesh> m) {
+    Shape s;
+    s.kind = Kind::Mesh;
+    s.mesh = std::move(m);
+    return s;
+  }
 
   /// @brief Axis-aligned bounds in the shape frame.
   Eigen::AlignedBox3d local_bounds() const;

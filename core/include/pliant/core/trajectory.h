@@ -1,20 +1,20 @@
 // trajectory.h — the trajectory/result file (JSON, docs/formats.md) and path measures.
 #pragma once
 
-#include "pliant/core/planner.h"
-
 #include <string>
 #include <vector>
+
+#include "pliant/core/planner.h"
 
 namespace pliant::core {
 
 /// @brief Path measures over waypoints.
 struct PathTotals {
   std::size_t waypoints = 0;
-  double length_m = 0.0;          ///< sum of translation distances
-  double rotation_rad = 0.0;      ///< sum of rotation angles between consecutive waypoints
-  double deformation = 0.0;       ///< sum of waypoint costs (Algorithm 1's DEFORM)
-  double cost_integral = 0.0;     ///< trapezoid ∫ cost ds, ds = |Δp| + r·|Δθ| (r = robot radius)
+  double length_m = 0.0;       ///< sum of translation distances
+  double rotation_rad = 0.0;   ///< sum of rotation angles between consecutive waypoints
+  double deformation = 0.0;    ///< sum of waypoint costs (Algorithm 1's DEFORM)
+  double cost_integral = 0.0;  ///< trapezoid ∫ cost ds, ds = |Δp| + r·|Δθ| (r = robot radius)
   double max_cost = 0.0;
 };
 PathTotals compute_totals(const std::vector<Waypoint>& waypoints, double robot_radius);

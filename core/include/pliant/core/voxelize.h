@@ -3,11 +3,11 @@
 // mesh with small holes is still filled correctly (a hole spoils only the rays through it).
 #pragma once
 
-#include "pliant/core/grid.h"
-#include "pliant/core/shape.h"
-
 #include <cstdint>
 #include <vector>
+
+#include "pliant/core/grid.h"
+#include "pliant/core/shape.h"
 
 namespace pliant::core {
 
@@ -28,7 +28,7 @@ bool point_inside(const ShapeInstance& shape, const Eigen::Vector3d& p);
 /// @brief Voxel-centre points of a shape in its own frame (e.g. the points of a rigid body or of
 /// its rigid core). Centres lie at (k + 0.5) * resolution for integer k.
 struct BodyPoints {
-  std::vector<Eigen::Vector3d> points;  ///< voxel centres in the shape frame [m], x fastest, then y, then z
+  std::vector<Eigen::Vector3d> points;   ///< voxel centres in the shape frame [m], x fastest, then y, then z
   std::vector<Eigen::Vector3i> lattice;  ///< the integer k triple of each point (same order)
 };
 

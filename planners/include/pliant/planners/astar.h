@@ -11,18 +11,18 @@
 // (1 − p)·length + p·deformation over lattice paths (tested against exhaustive Dijkstra).
 #pragma once
 
-#include "pliant/core/planner.h"
-
 #include <cstdint>
 #include <memory>
 #include <vector>
+
+#include "pliant/core/planner.h"
 
 namespace pliant::planners {
 
 /// @brief Eq. 1 cost of every lattice state of one world and orientation (NaN = infeasible),
 /// computed lazily or all at once, shared read-only between planner runs (e.g. a p sweep).
 class LatticeCosts {
-public:
+ public:
   LatticeCosts(const core::World& world, const core::Pose& start);
   /// @brief Evaluate every state now, on `threads` threads.
   void fill_all(unsigned threads);
@@ -34,7 +34,7 @@ public:
   /// @brief Cost of node (computed on first use when not complete).
   float cost(std::size_t node, std::size_t* evaluated);
 
-private:
+ private:
   const core::World* world_;
   core::Pose start_;
   core::GridSpec lattice_;
@@ -46,13 +46,13 @@ private:
 
 /// @brief Algorithm 1. Parameters: p, connectivity, max_expansions.
 class AStarPlanner : public core::Planner {
-public:
+ public:
   AStarPlanner();
   core::PlanResult solve(const core::PlanRequest& request) override;
   /// @brief Use precomputed state costs (must belong to the request's world and start).
   void set_lattice_costs(std::shared_ptr<LatticeCosts> costs) { shared_ = std::move(costs); }
 
-private:
+ private:
   double p_ = 0.5;
   long long connectivity_ = 26;
   long long max_expansions_ = 0;

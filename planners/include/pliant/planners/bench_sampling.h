@@ -3,20 +3,20 @@
 // Arena), with pliant's own per-run records (cost integral, passage taken).
 #pragma once
 
-#include "pliant/core/scenario.h"
-
 #include <functional>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "pliant/core/scenario.h"
+
 namespace pliant::planners {
 
 /// @brief One planner configuration of the benchmark.
 struct SamplingBenchConfig {
-  std::string label;                           ///< e.g. "trrt nFailMax=10"
-  std::string planner;                         ///< trrt | gradient_trrt | ompl_trrt
-  std::map<std::string, std::string> params;   ///< pliant parameter names, as for create_planner
+  std::string label;                          ///< e.g. "trrt nFailMax=10"
+  std::string planner;                        ///< trrt | gradient_trrt | ompl_trrt
+  std::map<std::string, std::string> params;  ///< pliant parameter names, as for create_planner
 };
 
 struct SamplingBenchRequest {
@@ -24,8 +24,8 @@ struct SamplingBenchRequest {
   core::Pose start, goal;
   std::vector<SamplingBenchConfig> configs;
   unsigned runs = 30;
-  double time_limit = 60.0;            ///< per run, seconds
-  std::string ompl_log;                ///< OMPL benchmark log path ("" = none)
+  double time_limit = 60.0;  ///< per run, seconds
+  std::string ompl_log;      ///< OMPL benchmark log path ("" = none)
   std::string experiment = "pliant";
   std::function<void(const std::string& label, unsigned run, bool solved, double seconds)> progress;
 };
@@ -35,11 +35,11 @@ struct SamplingBenchRun {
   unsigned run = 0;
   unsigned long long seed = 0;
   bool solved = false;
-  double time = 0.0;            ///< seconds
-  double cost_integral = 0.0;   ///< Table I's "planned cost" (∫ cost ds over the dense path)
+  double time = 0.0;           ///< seconds
+  double cost_integral = 0.0;  ///< Table I's "planned cost" (∫ cost ds over the dense path)
   double length_m = 0.0;
   double nodes = 0.0;
-  std::string passage;          ///< nearest named passage, "" if none defined / unsolved
+  std::string passage;  ///< nearest named passage, "" if none defined / unsolved
 };
 
 /// @brief Run every configuration `runs` times (seeds 1..runs).

@@ -9,11 +9,11 @@ namespace pliant::planners {
 
 /// @brief Straight-segment planner: linear position, spherical-linear orientation.
 class DirectPlanner : public core::Planner {
-public:
+ public:
   DirectPlanner();
   core::PlanResult solve(const core::PlanRequest& request) override;
 
-private:
+ private:
   double step_ = 0.0;
   long long max_waypoints_ = 0;
 };

@@ -9,9 +9,9 @@
 // the cost integral.
 #pragma once
 
-#include "pliant/core/planner.h"
-
 #include <memory>
+
+#include "pliant/core/planner.h"
 
 namespace pliant::planners {
 

@@ -1,14 +1,14 @@
 // sweep.h — Pareto sweeps of the astar planner over p (paper §IV-A, Figs. 5–6): run A* for many
-// values of p in parallel, group equivalent paths (same length and deformation) into path classes, and extract the Pareto front
-// between path length and deformation.
+// values of p in parallel, group equivalent paths (same length and deformation) into path classes, and extract the
+// Pareto front between path length and deformation.
 #pragma once
-
-#include "pliant/core/planner.h"
 
 #include <functional>
 #include <map>
 #include <string>
 #include <vector>
+
+#include "pliant/core/planner.h"
 
 namespace pliant::planners {
 
@@ -16,9 +16,9 @@ struct SweepRequest {
   const core::World* world = nullptr;
   core::Pose start, goal;
   std::vector<double> p_values;
-  std::map<std::string, std::string> params;  ///< other astar parameters (connectivity, …)
-  unsigned threads = 0;                       ///< 0 = all cores
-  double time_limit = 60.0;                   ///< per run
+  std::map<std::string, std::string> params;                          ///< other astar parameters (connectivity, …)
+  unsigned threads = 0;                                               ///< 0 = all cores
+  double time_limit = 60.0;                                           ///< per run
   std::function<void(std::size_t done, std::size_t total)> progress;  ///< called from worker threads
 };
 
@@ -42,15 +42,15 @@ struct PathClass {
   double deformation = 0.0;
   double p_min = 0.0, p_max = 0.0;  ///< range of p that produced it
   std::size_t runs = 0;
-  bool pareto = false;              ///< on the length/deformation Pareto front
+  bool pareto = false;  ///< on the length/deformation Pareto front
   std::vector<core::Waypoint> waypoints;
 };
 
 struct SweepResult {
-  std::vector<SweepRun> runs;        ///< in the order of p_values
-  std::vector<PathClass> classes;    ///< in order of first appearance by increasing p
+  std::vector<SweepRun> runs;      ///< in the order of p_values
+  std::vector<PathClass> classes;  ///< in order of first appearance by increasing p
   double wall_time = 0.0;
-  double lattice_time = 0.0;         ///< time to evaluate every lattice state once
+  double lattice_time = 0.0;  ///< time to evaluate every lattice state once
 };
 
 /// @brief Parse "a:b:step" (inclusive, rounded to the step) or a comma list "0,0.01,0.5".
