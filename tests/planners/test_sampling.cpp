@@ -34,6 +34,15 @@ std::unique_ptr<World> wall(bool padding) {
   return build_world(cfg);
 }
 
+/// The scenario's own query on a built wall world.
+PlanRequest wall_request(const World& w) {
+  PlanRequest req;
+  req.world = &w;
+  req.start = w.config.start;
+  req.goal = w.config.goal;
+  return req;
+}
+
 Pose at(double x, double y, double z) {
   Pose p;
   p.position = Eigen::Vector3d(x, y, z);
@@ -128,10 +137,7 @@ class SamplingPlanners : public ::testing::TestWithParam<std::string> {};
 TEST_P(SamplingPlanners, SolveTheWallFeasiblyAndReproducibly) {
   planners::register_builtin_planners();
   auto w = wall(false);
-  PlanRequest req;
-  req.world = w.get();
-  req.start = w->config.start;
-  req.goal = w->config.goal;
+  PlanRequest req = wall_request(*w);
   req.seed = 3;
   req.time_limit = 60;
   const PlanResult a = create_planner(GetParam())->solve(req);
@@ -174,10 +180,7 @@ TEST_P(SamplingPlanners, SolveTheWallFeasiblyAndReproducibly) {
 TEST_P(SamplingPlanners, SmoothingNeverRaisesTheCostIntegral) {
   planners::register_builtin_planners();
   auto w = wall(false);
-  PlanRequest req;
-  req.world = w.get();
-  req.start = w->config.start;
-  req.goal = w->config.goal;
+  PlanRequest req = wall_request(*w);
   req.seed = 2;
   const PlanResult raw = create_planner(GetParam())->solve(req);
   const PlanResult smooth = create_planner(GetParam(), {{"smooth", "300"}})->solve(req);
@@ -192,10 +195,7 @@ TEST_P(SamplingPlanners, SmoothingNeverRaisesTheCostIntegral) {
 TEST_P(SamplingPlanners, Statuses) {
   planners::register_builtin_planners();
   auto w = wall(false);
-  PlanRequest req;
-  req.world = w.get();
-  req.start = w->config.start;
-  req.goal = w->config.goal;
+  PlanRequest req = wall_request(*w);
   req.goal.position.y() = 0.2;  // the core inside the rigid wall
   req.goal.position.x() = 0.2;
   EXPECT_EQ(create_planner(GetParam())->solve(req).status, PlanStatus::InvalidGoal);
