@@ -96,14 +96,11 @@ std::string resolve(const fs::path& root, const std::string& given, const char* 
   return canon.string();
 }
 
-std::string read_file(const std::string& path, std::size_t limit) {
+std::string read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  std::string s;
-  if (!in) return s;
-  s.resize(limit);
-  in.read(&s[0], std::streamsize(limit));
-  s.resize(std::size_t(in.gcount()));
-  return s;
+  std::ostringstream ss;
+  if (in) ss << in.rdbuf();
+  return ss.str();
 }
 
 /// A child `pliant-validator replay` with its progress and stderr pipes.
@@ -322,6 +319,7 @@ private:
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_adddup2(&fa, pfd[1], 3);
     posix_spawn_file_actions_adddup2(&fa, efd[1], 2);
+    posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
     const int rc = posix_spawn(&child.pid, self_.c_str(), &fa, nullptr, argv.data(), environ);
     posix_spawn_file_actions_destroy(&fa);
     close(pfd[1]);
@@ -391,7 +389,7 @@ private:
                                                           std::to_string(WIFSIGNALED(wstatus) ? WTERMSIG(wstatus) : 0));
     const int code = WEXITSTATUS(wstatus);
     if (code != 0 && code != 3) return invalid(err.empty() ? "replay failed with exit status " + std::to_string(code) : err);
-    const std::string text = read_file(out_file, std::size_t(1) << 30);
+    const std::string text = read_file(out_file);
     nlohmann::json j;
     try {
       j = nlohmann::json::parse(text);
@@ -448,6 +446,8 @@ int run_serve(const ServeOptions& o) {
   if (!mkdtemp(tmpl)) throw Error("cannot create a temporary directory in /tmp");
   const fs::path tmp(tmpl);
 
+  // a closed stdout/stderr or a client gone away must not kill the server
+  signal(SIGPIPE, SIG_IGN);
   // SIGTERM / SIGINT are taken by one thread (blocked everywhere else, including gRPC's threads)
   sigset_t sigs;
   sigemptyset(&sigs);

@@ -28,3 +28,18 @@ add_test(NAME validator_cli.replay_planned
   COMMAND ${CMAKE_COMMAND} -DPLIANT=$<TARGET_FILE:pliant> -DVALIDATOR=$<TARGET_FILE:pliant-validator>
           -DSCENARIO=${_sim_data}/foam.yaml -DWORK=${_sim_work}/replay_planned
           -P ${CMAKE_CURRENT_SOURCE_DIR}/sim_validator/replay_cli.cmake)
+
+# Python reaches the service with python3-grpcio from the same proto.
+add_test(NAME validator_python_client
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/sim_validator/python_client.py
+          ${PROJECT_SOURCE_DIR}/sim_validator/proto/pliant_validator.proto $<TARGET_FILE:pliant-validator>
+          $<TARGET_FILE:pliant> ${_sim_data}/foam.yaml ${_sim_work}/python)
+set_tests_properties(validator_python_client PROPERTIES TIMEOUT 300)
+
+# `pliant validate` without a server: one error line naming the server and the gRPC status
+add_test(NAME validator_cli.validate_no_server
+  COMMAND ${CMAKE_COMMAND} -DPLIANT=$<TARGET_FILE:pliant>
+          "-DARGS=validate|${_sim_work}/free_traj.json|--server|127.0.0.1:1|--timeout|5"
+          "-DREGEX=pliant: error: server 127\\.0\\.0\\.1:1: UNAVAILABLE" -DWORKDIR=${_sim_work}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_error.cmake)
+set_tests_properties(validator_cli.validate_no_server PROPERTIES DEPENDS validator_cli.plan_free_space)

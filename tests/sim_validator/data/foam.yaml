@@ -13,7 +13,7 @@ robot:
   material: rigid
   core: {shape: box, size: [0.02, 0.02, 0.02], material: rigid}
 start: {position: [0.06, 0.04, 0.06]}
-goal: {position: [0.06, 0.08, 0.06]}
+goal: {position: [0.06, 0.10, 0.06]}   # presses 10 mm into the foam
 planner: {name: direct}
 validation: {speed: 0.05}
 variants:

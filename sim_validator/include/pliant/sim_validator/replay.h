@@ -38,7 +38,7 @@ struct ReplayConfig {
   /// kg/m³ of every soft body; 0 = automatic mass scaling, ρ = (λ + 2μ)·(time_step / voxel)², the
   /// lightest density at which explicit FEM steps stay stable (towing is quasi-static).
   double density = 0.0;
-  double damping = 0.05;            ///< Neo-Hookean (Rayleigh) damping coefficient
+  double damping = 0.01;            ///< Neo-Hookean (Rayleigh) damping coefficient
   double friction = 0.5;            ///< soft-body dynamic friction [0, 1]
   double margin = 0.25;             ///< soft collision margin, in voxels (toolchain: voxel scale)
   double gravity = 0.0;             ///< m/s² along −z (the planner has no gravity; 0 by default)
