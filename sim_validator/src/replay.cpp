@@ -34,6 +34,17 @@
 namespace pliant::sim_validator {
 
 namespace {
+/// btDeformableBodySolver with its Krylov solver limits exposed (they are protected in Bullet).
+class TunedDeformableSolver : public btDeformableBodySolver {
+public:
+  void set_krylov(int max_iterations) {
+    m_cg.m_maxIterations = max_iterations;
+    m_cr.m_maxIterations = max_iterations;
+  }
+};
+}  // namespace
+
+namespace {
 
 using core::Error;
 using core::format_error;
@@ -318,7 +329,9 @@ private:
     broadphase_ = std::make_unique<btDbvtBroadphase>();
     const btVector3 g(0, 0, btScalar(-cfg_.gravity));
     if (cfg_.world == WorldKind::Fem) {
-      fem_solver_ = std::make_unique<btDeformableBodySolver>();
+      auto solver = std::make_unique<TunedDeformableSolver>();
+      solver->set_krylov(cfg_.solver_iterations);
+      fem_solver_ = std::move(solver);
       auto sol = std::make_unique<btDeformableMultiBodyConstraintSolver>();
       sol->setDeformableSolver(fem_solver_.get());
       auto w = std::make_unique<btDeformableMultiBodyDynamicsWorld>(dispatcher_.get(), broadphase_.get(), sol.get(),
@@ -816,6 +829,8 @@ void validate_config(const ReplayConfig& c) {
   check(in(c.angular_speed, 0.0, 1e3), "angular_speed", "must be in [0, 1000] rad/s, got " + num(c.angular_speed));
   check(in(c.density, 0.0, 1e7), "density", "must be in [0, 1e7] kg/m^3 (0 = automatic), got " + num(c.density));
   check(in(c.damping, 0.0, 10.0), "damping", "must be in [0, 10], got " + num(c.damping));
+  check(c.solver_iterations >= 1 && c.solver_iterations <= 10000, "solver_iterations",
+        "must be in [1, 10000], got " + std::to_string(c.solver_iterations));
   check(in(c.friction, 0.0, 1.0), "friction", "must be in [0, 1], got " + num(c.friction));
   check(in(c.margin, 1e-3, 2.0), "margin", "must be in [0.001, 2] voxels, got " + num(c.margin));
   check(in(c.gravity, -1e3, 1e3), "gravity", "must be in [-1000, 1000] m/s^2, got " + num(c.gravity));
@@ -838,6 +853,7 @@ const std::vector<SettingRef>& setting_table() {
   static const std::vector<SettingRef> t = {
       {"time_step", &ReplayConfig::time_step, nullptr, nullptr},
       {"substeps", nullptr, &ReplayConfig::substeps, nullptr},
+      {"solver_iterations", nullptr, &ReplayConfig::solver_iterations, nullptr},
       {"speed", &ReplayConfig::speed, nullptr, nullptr},
       {"young_modulus", &ReplayConfig::young_modulus, nullptr, nullptr},
       {"poisson_ratio", &ReplayConfig::poisson_ratio, nullptr, nullptr},

@@ -39,6 +39,8 @@ struct ReplayConfig {
   /// lightest density at which explicit FEM steps stay stable (towing is quasi-static).
   double density = 0.0;
   double damping = 0.01;            ///< Neo-Hookean (Rayleigh) damping coefficient
+  int solver_iterations = 15;       ///< cap of Bullet's Krylov (CG/CR) iterations per FEM step; Bullet's
+                                    ///< own 300 changes volume loss by < 3 % at 3-4x the time (docs/benchmarks.md)
   double friction = 0.5;            ///< soft-body dynamic friction [0, 1]
   double margin = 0.25;             ///< soft collision margin, in voxels (toolchain: voxel scale)
   double gravity = 0.0;             ///< m/s² along −z (the planner has no gravity; 0 by default)
