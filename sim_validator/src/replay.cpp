@@ -89,6 +89,42 @@ bool mesh_is_convex(const core::TriangleMesh& m) {
   return true;
 }
 
+/// Greedy merge of the set voxels of `mask` into axis-aligned boxes [lo, hi) (voxel corners): grow
+/// along x, then y, then z while every voxel is set and unclaimed.
+std::vector<std::pair<Eigen::Vector3i, Eigen::Vector3i>> greedy_boxes(const std::vector<std::uint8_t>& mask,
+                                                                      const core::GridSpec& spec) {
+  std::vector<std::uint8_t> used(mask.size(), 0);
+  std::vector<std::pair<Eigen::Vector3i, Eigen::Vector3i>> boxes;
+  const auto free_set = [&](int i, int j, int k) {
+    if (!spec.contains_index({i, j, k})) return false;
+    const std::size_t v = spec.linear({i, j, k});
+    return mask[v] && !used[v];
+  };
+  for (int k = 0; k < spec.dims.z(); ++k)
+    for (int j = 0; j < spec.dims.y(); ++j)
+      for (int i = 0; i < spec.dims.x(); ++i) {
+        if (!free_set(i, j, k)) continue;
+        int x1 = i + 1;
+        while (free_set(x1, j, k)) ++x1;
+        int y1 = j + 1;
+        for (bool ok = true; ok; ) {
+          for (int x = i; x < x1 && ok; ++x) ok = free_set(x, y1, k);
+          if (ok) ++y1;
+        }
+        int z1 = k + 1;
+        for (bool ok = true; ok; ) {
+          for (int y = j; y < y1 && ok; ++y)
+            for (int x = i; x < x1 && ok; ++x) ok = free_set(x, y, z1);
+          if (ok) ++z1;
+        }
+        for (int z = k; z < z1; ++z)
+          for (int y = j; y < y1; ++y)
+            for (int x = i; x < x1; ++x) used[spec.linear({x, y, z})] = 1;
+        boxes.push_back({Eigen::Vector3i(i, j, k), Eigen::Vector3i(x1, y1, z1)});
+      }
+  return boxes;
+}
+
 /// Soft body bookkeeping: Bullet body plus our own tet mesh (same node order) and rest measures.
 struct SoftInfo {
   btSoftBody* body = nullptr;
@@ -496,9 +532,29 @@ private:
       masks[i] = core::voxelize_solid(world_.shapes[i], spec);
       if (env[i].material.deformability == 0.0) {
         for (std::size_t v = 0; v < spec.size(); ++v) rigid_voxel[v] |= masks[i][v];
-        rigid_shapes_.push_back({make_shape(world_.shapes[i].shape), bt(world_.shapes[i].pose)});
-        add_rigid(rigid_shapes_.back().first, rigid_shapes_.back().second, false, kGroupEnv, kAll);
-        ++info.env_rigid_bodies;
+        const core::Shape& shape = world_.shapes[i].shape;
+        if (shape.kind == core::Shape::Kind::Mesh && !mesh_is_convex(*shape.mesh)) {
+          // Bullet's deformable-rigid contact (btSparseSdf) only measures convex shapes, and soft
+          // bodies explode against a btBvhTriangleMeshShape: a concave mesh becomes the union of
+          // static boxes over its voxels (greedily merged), the very solid the planner sees.
+          for (const auto& [lo, hi] : greedy_boxes(masks[i], spec)) {
+            const Eigen::Vector3d a = spec.origin + lo.cast<double>() * spec.resolution;
+            const Eigen::Vector3d b = spec.origin + hi.cast<double>() * spec.resolution;
+            auto box = std::make_unique<btBoxShape>(bt(Eigen::Vector3d(0.5 * (b - a))));
+            box->setMargin(btScalar(std::min(1e-4, 0.01 * res_)));
+            shapes_.push_back(std::move(box));
+            btTransform t;
+            t.setIdentity();
+            t.setOrigin(bt(Eigen::Vector3d(0.5 * (a + b))));
+            rigid_shapes_.push_back({shapes_.back().get(), t});
+            add_rigid(rigid_shapes_.back().first, rigid_shapes_.back().second, false, kGroupEnv, kAll);
+            ++info.env_rigid_bodies;
+          }
+        } else {
+          rigid_shapes_.push_back({make_shape(shape), bt(world_.shapes[i].pose)});
+          add_rigid(rigid_shapes_.back().first, rigid_shapes_.back().second, false, kGroupEnv, kAll);
+          ++info.env_rigid_bodies;
+        }
       }
     }
     std::size_t tets = 0;

@@ -254,3 +254,34 @@ TEST(Replay, ConfigFromScenarioAndJson) {
   EXPECT_GT(j["density"].get<double>(), 0.0);
   EXPECT_FALSE(j["residual"].is_null());
 }
+
+// Rigid environment objects from meshes: a convex plate (Bullet convex hull) and a concave L-shaped
+// plate (Bullet BVH triangle mesh) behave like the box backing: the foam is glued to them, the press
+// deforms it, the hard robot loses nothing and nothing passes through the mesh.
+TEST(Replay, RigidMeshBackingsConvexAndConcave) {
+  auto box = world_of("foam.yaml");
+  const auto tb = line(*box, {{0.06, 0.04, 0.06}, {0.06, 0.105, 0.06}, {0.06, 0.04, 0.06}});
+  const ReplayResult rb = replay(*box, tb, config_from_scenario(box->config));
+  ASSERT_EQ(rb.status, ReplayStatus::Ok) << rb.message;
+  for (const char* file : {"foam_mesh_convex.yaml", "foam_mesh_concave.yaml"}) {
+    SCOPED_TRACE(file);
+    auto w = world_of(file);
+    const auto t = line(*w, {{0.06, 0.04, 0.06}, {0.06, 0.105, 0.06}, {0.06, 0.04, 0.06}});
+    const ReplayResult r = replay(*w, t, config_from_scenario(w->config));
+    print(file, r);
+    ASSERT_EQ(r.status, ReplayStatus::Ok) << r.message;
+    EXPECT_EQ(r.env_tets, 648u);
+    EXPECT_EQ(r.env_pinned_nodes, rb.env_pinned_nodes);  // glued along the same face
+    EXPECT_GT(r.totals.max_env_volume_lost_m3, 0.05 * r.env_rest_volume_m3);
+    EXPECT_NEAR(r.totals.max_env_volume_lost_m3, rb.totals.max_env_volume_lost_m3,
+                0.25 * rb.totals.max_env_volume_lost_m3);
+    EXPECT_EQ(r.totals.max_robot_volume_lost_m3, 0.0);
+    EXPECT_LT(r.totals.max_penetration_m, 0.002);
+    // the convex plate is one hull; the concave L becomes static boxes over its voxels
+    if (std::string(file) == "foam_mesh_concave.yaml") {
+      EXPECT_EQ(r.env_rigid_bodies, 2u);
+    } else {
+      EXPECT_EQ(r.env_rigid_bodies, 1u);
+    }
+  }
+}
