@@ -19,6 +19,7 @@
 #include <unordered_map>
 
 #include "pliant/core/error.h"
+#include "pliant/core/text.h"
 
 namespace pliant::core {
 namespace {
@@ -27,13 +28,6 @@ namespace {
   throw Error(format_error(path, "", problem));
 }
 
-/// One line, no trailing whitespace: assimp messages sometimes end with a newline.
-std::string one_line(std::string s) {
-  for (char& c : s)
-    if (c == '\n' || c == '\r') c = ' ';
-  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.pop_back();
-  return s;
-}
 
 Eigen::Matrix4d to_eigen(const aiMatrix4x4& m) {
   Eigen::Matrix4d e;

@@ -1,7 +1,9 @@
 // text.cpp — strict number parsing shared by the parameter sets and the CLI.
 #include "pliant/core/text.h"
 
+#include <cstdio>
 #include <exception>
+#include <new>
 
 namespace pliant::core {
 
@@ -25,6 +27,24 @@ bool parse_int(const std::string& text, long long& out) {
     return false;
   }
   return used == text.size();
+}
+
+std::string one_line(std::string text) {
+  for (char& c : text)
+    if (c == '\n' || c == '\r') c = ' ';
+  while (!text.empty() && text.back() == ' ') text.pop_back();
+  return text;
+}
+
+int run_reporting_errors(const char* program, const std::function<int()>& body, const char* oom_hint) {
+  try {
+    return body();
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "%s: error: out of memory%s\n", program, oom_hint);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: error: %s\n", program, one_line(e.what()).c_str());
+  }
+  return 1;
 }
 
 }  // namespace pliant::core

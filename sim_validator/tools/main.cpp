@@ -5,20 +5,13 @@
 #include "serve.h"
 
 #include "pliant/core/error.h"
+#include "pliant/core/text.h"
 
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <string>
 
-namespace {
-std::string one_line(std::string s) {
-  for (char& c : s)
-    if (c == '\n' || c == '\r') c = ' ';
-  while (!s.empty() && s.back() == ' ') s.pop_back();
-  return s;
-}
-}  // namespace
 
 int main(int argc, char** argv) {
   using namespace pliant::sim_validator::tools;
@@ -50,18 +43,12 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "pliant-validator: error: %s (see pliant-validator --help)\n", one_line(e.what()).c_str());
+    std::fprintf(stderr, "pliant-validator: error: %s (see pliant-validator --help)\n", pliant::core::one_line(e.what()).c_str());
     return 2;
   }
-  try {
+  return pliant::core::run_reporting_errors("pliant-validator", [&]() -> int {
     if (*rep) return run_replay(ro);
     if (*srv) return run_serve(so);
-  } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "pliant-validator: error: out of memory\n");
-    return 1;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "pliant-validator: error: %s\n", one_line(e.what()).c_str());
-    return 1;
-  }
-  return 0;
+    return 0;
+  });
 }

@@ -4,6 +4,7 @@
 #include "serve.h"
 
 #include "pliant/core/error.h"
+#include "pliant/core/text.h"
 #include "pliant/core/scenario.h"
 #include "pliant/core/trajectory.h"
 #include "pliant/sim_validator/replay.h"
@@ -46,12 +47,7 @@ double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 
 grpc::Status invalid(const std::string& msg) { return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, msg); }
 
-std::string one_line(std::string s) {
-  for (char& c : s)
-    if (c == '\n' || c == '\r') c = ' ';
-  while (!s.empty() && (s.back() == ' ')) s.pop_back();
-  return s;
-}
+using core::one_line;
 
 /// True when `p` (canonical) lies inside `root` (canonical).
 bool inside(const fs::path& root, const fs::path& p) {

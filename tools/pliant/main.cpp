@@ -7,16 +7,8 @@
 
 #include "commands.h"
 #include "pliant/core/error.h"
+#include "pliant/core/text.h"
 
-namespace {
-/// Error text as a single line (assimp and YAML messages may contain newlines).
-std::string one_line(std::string s) {
-  for (char& c : s)
-    if (c == '\n' || c == '\r') c = ' ';
-  while (!s.empty() && s.back() == ' ') s.pop_back();
-  return s;
-}
-}  // namespace
 
 int main(int argc, char** argv) {
   using namespace pliant::tools;
@@ -97,30 +89,24 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "pliant: error: %s (see pliant --help)\n", one_line(e.what()).c_str());
+    std::fprintf(stderr, "pliant: error: %s (see pliant --help)\n", pliant::core::one_line(e.what()).c_str());
     return 2;
   }
-  try {
-    if (*inspect) return run_inspect(io);
-    if (*plan) {
-      if (*seed_opt) po.seed = seed;
-      if (*tl_opt) po.time_limit = time_limit;
-      return run_plan(po);
-    }
-    if (*planners) return run_planners();
-    if (*validate) return run_validate(vo);
-    if (*sweep) return run_sweep(so);
-    if (*bench_astar) return run_bench_astar(bo);
-    if (*bench_sampling) return run_bench_sampling(sbo);
-  } catch (const pliant::core::Error& e) {
-    std::fprintf(stderr, "pliant: error: %s\n", one_line(e.what()).c_str());
-    return 1;
-  } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "pliant: error: out of memory (lower grid size or raise grid.max_memory_mb)\n");
-    return 1;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "pliant: error: %s\n", one_line(e.what()).c_str());
-    return 1;
-  }
-  return 0;
+  return pliant::core::run_reporting_errors(
+      "pliant",
+      [&]() -> int {
+        if (*inspect) return run_inspect(io);
+        if (*plan) {
+          if (*seed_opt) po.seed = seed;
+          if (*tl_opt) po.time_limit = time_limit;
+          return run_plan(po);
+        }
+        if (*planners) return run_planners();
+        if (*validate) return run_validate(vo);
+        if (*sweep) return run_sweep(so);
+        if (*bench_astar) return run_bench_astar(bo);
+        if (*bench_sampling) return run_bench_sampling(sbo);
+        return 0;
+      },
+      " (lower grid size or raise grid.max_memory_mb)");
 }

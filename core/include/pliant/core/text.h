@@ -1,6 +1,7 @@
 // text.h — strict parsing of numbers from command-line and parameter text.
 #pragma once
 
+#include <functional>
 #include <string>
 
 namespace pliant::core {
@@ -11,5 +12,13 @@ bool parse_double(const std::string& text, double& out);
 
 /// @brief Parse the whole of `text` as a signed 64-bit integer.
 bool parse_int(const std::string& text, long long& out);
+
+/// @brief The text as one line: newlines become spaces, trailing spaces are dropped (assimp, YAML
+/// and gRPC messages may span lines; the CLI prints exactly one error line).
+std::string one_line(std::string text);
+
+/// @brief Run a command-line program's body; an exception becomes the single line
+/// "PROGRAM: error: MESSAGE" on stderr and exit status 1 (`oom_hint` is appended to out-of-memory).
+int run_reporting_errors(const char* program, const std::function<int()>& body, const char* oom_hint = "");
 
 }  // namespace pliant::core
