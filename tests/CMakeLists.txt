@@ -3,33 +3,30 @@ include(GoogleTest)
 set(PLIANT_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
 set(PLIANT_SOURCE_ROOT ${PROJECT_SOURCE_DIR})
 
-file(GLOB PLIANT_CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp)
-add_executable(pliant_core_tests ${PLIANT_CORE_TEST_SOURCES})
-target_link_libraries(pliant_core_tests PRIVATE pliant::core fcl GTest::gtest_main nlohmann_json::nlohmann_json yaml-cpp)
-target_compile_options(pliant_core_tests PRIVATE ${PLIANT_WARNINGS})
-target_compile_definitions(pliant_core_tests PRIVATE
-  PLIANT_TEST_DATA="${PLIANT_TEST_DATA}" PLIANT_SOURCE_ROOT="${PLIANT_SOURCE_ROOT}")
+# pliant_gtest(NAME DIR LIBS...) — one GoogleTest executable from tests/DIR/*.cpp, our warnings,
+# the data/source paths as definitions, and its tests discovered into ctest.
+function(pliant_gtest name dir)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+  add_executable(${name} ${sources})
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main)
+  target_compile_options(${name} PRIVATE ${PLIANT_WARNINGS})
+  target_compile_definitions(${name} PRIVATE PLIANT_TEST_DATA="${PLIANT_TEST_DATA}" PLIANT_SOURCE_ROOT="${PLIANT_SOURCE_ROOT}")
+endfunction()
+
+pliant_gtest(pliant_core_tests core pliant::core fcl nlohmann_json::nlohmann_json yaml-cpp)
 gtest_discover_tests(pliant_core_tests DISCOVERY_TIMEOUT 60)
 
-file(GLOB PLIANT_PLANNER_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/planners/*.cpp)
-add_executable(pliant_planner_tests ${PLIANT_PLANNER_TEST_SOURCES})
-target_link_libraries(pliant_planner_tests PRIVATE pliant::planners pliant::sim_validator GTest::gtest_main ${OMPL_LIBRARIES})
+pliant_gtest(pliant_planner_tests planners pliant::planners pliant::sim_validator ${OMPL_LIBRARIES})
 # white-box tests of the OMPL planners include planners/src headers
 target_include_directories(pliant_planner_tests SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
-target_compile_options(pliant_planner_tests PRIVATE ${PLIANT_WARNINGS})
-target_compile_definitions(pliant_planner_tests PRIVATE
-  PLIANT_TEST_DATA="${PLIANT_TEST_DATA}" PLIANT_SOURCE_ROOT="${PLIANT_SOURCE_ROOT}")
 gtest_discover_tests(pliant_planner_tests DISCOVERY_TIMEOUT 60)
 
 # Bullet replay and the validator service (tests/sim_validator).
-file(GLOB PLIANT_SIM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sim_validator/*.cpp)
-add_executable(pliant_sim_validator_tests ${PLIANT_SIM_TEST_SOURCES})
-target_link_libraries(pliant_sim_validator_tests PRIVATE pliant::sim_validator pliant::validator_client
-  nlohmann_json::nlohmann_json GTest::gtest_main)
+pliant_gtest(pliant_sim_validator_tests sim_validator pliant::sim_validator pliant::validator_client
+  nlohmann_json::nlohmann_json)
 add_dependencies(pliant_sim_validator_tests pliant pliant-validator)
-target_compile_options(pliant_sim_validator_tests PRIVATE ${PLIANT_WARNINGS})
 target_compile_definitions(pliant_sim_validator_tests PRIVATE
-  PLIANT_SIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/sim_validator/data" PLIANT_SOURCE_ROOT="${PLIANT_SOURCE_ROOT}"
+  PLIANT_SIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/sim_validator/data"
   PLIANT_VALIDATOR_EXE="$<TARGET_FILE:pliant-validator>" PLIANT_CLI_EXE="$<TARGET_FILE:pliant>")
 gtest_discover_tests(pliant_sim_validator_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 include(${CMAKE_CURRENT_SOURCE_DIR}/sim_validator/cli.cmake)
