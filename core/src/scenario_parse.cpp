@@ -46,11 +46,12 @@ struct Field {
 
   void expect_map(const std::set<std::string>& allowed) const {
     if (!node.IsMap()) fail("expected a mapping, got '" + text() + "'");
+    std::set<std::string> seen;
     for (const auto& kv : node) {
       const std::string key = kv.first.as<std::string>();
-      if (!allowed.count(key)) {
-        Field{kv.first, file, path.empty() ? key : path + "." + key}.fail("unknown key");
-      }
+      const Field f{kv.first, file, path.empty() ? key : path + "." + key};
+      if (!allowed.count(key)) f.fail("unknown key");
+      if (!seen.insert(key).second) f.fail("duplicate key");  // YAML would silently keep the first
     }
   }
   double number(double lo, double hi, bool allow_inf = false) const {
@@ -244,8 +245,10 @@ ScenarioConfig parse_scenario(const std::string& text, const std::string& path, 
   if (top.has("materials")) {
     Field m = top.child("materials");
     if (!m.node.IsMap()) m.fail("expected a mapping of name: {deformability, sensitivity}");
+    std::set<std::string> seen;
     for (const auto& kv : m.node) {
       const std::string name = kv.first.as<std::string>();
+      if (!seen.insert(name).second) Field{kv.first, m.file, m.path + "." + name}.fail("duplicate key");
       if (name == "rigid") m.child(name).fail("'rigid' is built in and cannot be redefined");
       c.materials[name] = parse_material_body(m.child(name));
     }
@@ -368,7 +371,26 @@ ScenarioConfig parse_scenario(const std::string& text, const std::string& path, 
 
   if (top.has("validation")) {
     Field v = top.child("validation");
-    v.expect_map({"server", "world", "time_step", "substeps", "speed", "young_modulus", "poisson_ratio"});
+    static const std::set<std::string> extra = {"angular_speed", "density", "damping", "solver_iterations",
+                                                "friction", "margin", "gravity", "implicit", "settle_time",
+                                                "settle_speed", "divergence_speed", "divergence_distance",
+                                                "max_sim_time", "max_tets"};
+    std::set<std::string> allowed = {"server", "world", "time_step", "substeps", "speed", "young_modulus",
+                                     "poisson_ratio"};
+    allowed.insert(extra.begin(), extra.end());
+    v.expect_map(allowed);
+    for (const std::string& key : extra) {
+      if (!v.has(key)) continue;
+      Field f = v.child(key);
+      if (key == "implicit") {
+        const std::string b = f.string();
+        if (b != "true" && b != "false") f.fail("expected true or false, got '" + b + "'");
+        c.validation.settings[key] = b;
+      } else {
+        f.number(0.0, 1e12);  // finite, not NaN, not negative; the validator checks each range
+        c.validation.settings[key] = f.node.Scalar();
+      }
+    }
     if (v.has("server")) c.validation.server = v.child("server").string();
     if (v.has("world")) {
       c.validation.world = v.child("world").string();

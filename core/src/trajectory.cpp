@@ -157,6 +157,7 @@ void write_text_file_atomic(const std::string& path, const std::string& text) {
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw Error(path + ": output directory does not exist");
+  if (fs::is_directory(target, ec)) throw Error(path + ": is a directory, expected a file name");
   const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
@@ -171,7 +172,7 @@ void write_text_file_atomic(const std::string& path, const std::string& text) {
   fs::rename(tmp, target, ec);
   if (ec) {
     fs::remove(tmp, ec);
-    throw Error(path + ": cannot replace file: " + ec.message());
+    throw Error(path + ": cannot replace file (" + ec.message() + ")");
   }
 }
 

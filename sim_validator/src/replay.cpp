@@ -872,6 +872,13 @@ ReplayConfig config_from_scenario(const core::ScenarioConfig& sc) {
   c.speed = sc.validation.speed;
   c.young_modulus = sc.validation.young_modulus;
   c.poisson_ratio = sc.validation.poisson_ratio;
+  for (const auto& [key, value] : sc.validation.settings) {
+    try {
+      apply_setting(c, key, value);
+    } catch (const Error& e) {
+      throw Error(format_error(sc.path, "validation." + key, e.what()));
+    }
+  }
   return c;
 }
 

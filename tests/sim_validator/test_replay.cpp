@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
+#include <fstream>
+#include <sstream>
 
 using namespace pliant;
 using namespace pliant::sim_validator;
@@ -284,4 +286,34 @@ TEST(Replay, RigidMeshBackingsConvexAndConcave) {
       EXPECT_EQ(r.env_rigid_bodies, 1u);
     }
   }
+}
+
+// Every validator setting can be given in the scenario's validation section; ranges are checked
+// when the validator applies them, naming the file and key.
+TEST(Replay, ScenarioValidationSectionCarriesEverySetting) {
+  const std::string base = std::string(PLIANT_SIM_TEST_DATA) + "/foam.yaml";
+  std::ifstream in(base);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  const auto pos = yaml.find("validation: {speed: 0.05}");
+  ASSERT_NE(pos, std::string::npos);
+  std::string good = yaml;
+  good.replace(pos, 25, "validation: {speed: 0.05, damping: 0.02, solver_iterations: 30, implicit: false, settle_time: 0.25}");
+  const ReplayConfig c = config_from_scenario(core::parse_scenario(good, base));
+  EXPECT_DOUBLE_EQ(c.damping, 0.02);
+  EXPECT_EQ(c.solver_iterations, 30);
+  EXPECT_FALSE(c.implicit);
+  EXPECT_DOUBLE_EQ(c.settle_time, 0.25);
+  std::string bad = yaml;
+  bad.replace(pos, 25, "validation: {damping: 50}");
+  try {
+    config_from_scenario(core::parse_scenario(bad, base));
+    FAIL() << "damping 50 accepted";
+  } catch (const core::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("validation.damping"), std::string::npos) << e.what();
+  }
+  std::string unknown = yaml;
+  unknown.replace(pos, 25, "validation: {dampning: 0.1}");
+  EXPECT_THROW(core::parse_scenario(unknown, base), core::Error);
 }

@@ -316,6 +316,7 @@ int run_sweep(const SweepOptions& o) {
   std::size_t unsolved = 0;
   for (const auto& run : r.runs) unsolved += run.status != PlanStatus::Solved;
   if (unsolved) std::printf("unsolved     %zu runs (see the status column)\n", unsolved);
+  const bool none_solved = unsolved == r.runs.size();
 
   if (!o.output.empty()) {
     json j;
@@ -376,6 +377,12 @@ int run_sweep(const SweepOptions& o) {
   if (!o.plot.empty()) {
     write_png(o.plot, plot_pareto(r, title));
     std::printf("plot         %s\n", o.plot.c_str());
+  }
+  if (none_solved) {
+    std::fflush(stdout);
+    std::fprintf(stderr, "pliant: error: sweep: no value of p found a path (%s)\n",
+                 r.runs.empty() ? "no runs" : to_string(r.runs.front().status));
+    return 3;
   }
   return 0;
 }

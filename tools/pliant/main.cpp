@@ -26,13 +26,14 @@ int main(int argc, char** argv) {
   inspect->add_option("--variant", io.variant, "apply one of the scenario's variants (material overrides)");
 
   PlanOptions po;
-  unsigned long long seed = 0;
+  long long seed = 0;
   double time_limit = 0;
   auto* plan = app.add_subcommand("plan", "plan from start to goal and write a trajectory");
   plan->add_option("scenario", po.scenario, "scenario YAML file")->required();
   plan->add_option("--planner", po.planner, "planner name (default: the scenario's planner.name)");
   plan->add_option("--set", po.sets, "planner parameter key=value (repeatable)");
-  auto* seed_opt = plan->add_option("--seed", seed, "random seed (default: the scenario's planner.seed)");
+  auto* seed_opt = plan->add_option("--seed", seed, "random seed in [0, 2^53] (default: the scenario's planner.seed)")
+                       ->check(CLI::Range(0LL, 1LL << 53));
   auto* tl_opt = plan->add_option("--time-limit", time_limit, "seconds (default: the scenario's planner.time_limit)");
   plan->add_option("-o,--output", po.output, "trajectory JSON file to write");
   plan->add_option("--variant", po.variant, "apply one of the scenario's variants (material overrides)");
@@ -74,7 +75,7 @@ int main(int argc, char** argv) {
   ValidateOptions vo;
   auto* validate = app.add_subcommand("validate", "replay a trajectory on a running pliant-validator (Bullet)");
   validate->add_option("trajectory", vo.trajectory, "trajectory JSON (pliant plan -o)")->required();
-  validate->add_option("--server", vo.server, "HOST:PORT of pliant-validator serve")->required();
+  validate->add_option("--server", vo.server, "HOST:PORT of pliant-validator serve (default: the scenario's validation.server)");
   validate->add_option("--scenario", vo.scenario, "scenario path as the server sees it (default: the trajectory's)");
   validate->add_option("--variant", vo.variant, "scenario variant the trajectory was planned with");
   validate->add_option("--set", vo.sets, "simulation setting key=value (repeatable; docs/protocol.md)");
@@ -97,7 +98,7 @@ int main(int argc, char** argv) {
       [&]() -> int {
         if (*inspect) return run_inspect(io);
         if (*plan) {
-          if (*seed_opt) po.seed = seed;
+          if (*seed_opt) po.seed = static_cast<unsigned long long>(seed);
           if (*tl_opt) po.time_limit = time_limit;
           return run_plan(po);
         }

@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -18,10 +19,18 @@ using core::Error;
 using core::format_error;
 
 int run_validate(const ValidateOptions& o) {
-  if (o.server.empty()) throw Error(format_error("--server", "", "give the validator's HOST:PORT"));
   if (!(o.timeout >= 0.0) || !std::isfinite(o.timeout))
     throw Error(format_error("--timeout", std::to_string(o.timeout), "must be a finite number >= 0"));
   const core::TrajectoryFile traj = core::read_trajectory(o.trajectory);  // checks the file locally first
+  std::string server = o.server;
+  if (server.empty()) {  // the scenario's validation.server, when the scenario is readable here
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(traj.scenario_path, ec))
+      server = core::load_scenario(traj.scenario_path, o.variant).validation.server;
+    if (server.empty())
+      throw Error(format_error("--server", "", "give the validator's HOST:PORT (or set validation.server in " +
+                                                   traj.scenario_path + ")"));
+  }
   std::ifstream in(o.trajectory, std::ios::binary);
   std::ostringstream text;
   text << in.rdbuf();
@@ -32,12 +41,12 @@ int run_validate(const ValidateOptions& o) {
   for (const auto& [k, v] : parse_sets(o.sets)) req.settings[k] = v;
   req.timeout_s = o.timeout;
 
-  sim_validator::Client client(o.server);
+  sim_validator::Client client(server);
   int last = -1;
   const auto progress = [&](const sim_validator::ValidateProgress& p) {
     if (o.quiet) return true;
     if (p.phase == "queued") {
-      std::fprintf(stderr, "\rqueued on %s", o.server.c_str());
+      std::fprintf(stderr, "\rqueued on %s", server.c_str());
     } else if (p.total_steps > 0) {
       const int percent = int(100.0 * double(p.step) / double(p.total_steps));
       if (percent != last)
@@ -49,7 +58,7 @@ int run_validate(const ValidateOptions& o) {
   };
   const sim_validator::ValidateResult r = client.validate(req, progress, o.timeout > 0.0 ? o.timeout + 5.0 : 0.0);
   if (!o.quiet && r.progress_messages > 0) std::fprintf(stderr, "\n");
-  if (!r.ok()) throw Error(format_error("server " + o.server, r.code_name, r.error));
+  if (!r.ok()) throw Error(format_error("server " + server, r.code_name, r.error));
   if (!o.output.empty()) core::write_text_file_atomic(o.output, r.result_json);
   std::printf("status %s  waypoints %llu  sim_cost %.6g m^3*m  max robot loss %.4g m^3  max env loss %.4g m^3  "
               "sim %.2f s  wall %.2f s\n",

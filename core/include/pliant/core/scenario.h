@@ -101,6 +101,9 @@ struct ValidationSection {
   double speed = 0.05;  ///< m/s towing speed
   double young_modulus = 5.0e4;
   double poisson_ratio = 0.3;
+  /// The validator's further settings (damping, solver_iterations, settle_time, … — docs/protocol.md)
+  /// as text; their ranges are checked by the validator when it applies them.
+  std::map<std::string, std::string> settings;
 };
 
 /// @brief Calibration section (consumed by calibration runs): measured/planned scale.
