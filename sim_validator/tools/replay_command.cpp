@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 
 namespace pliant::sim_validator::tools {
 
@@ -22,6 +23,14 @@ int run_replay(const ReplayOptions& o) {
     apply_setting(cfg, kv.substr(0, eq), kv.substr(eq + 1));
   }
   const core::TrajectoryFile traj = core::read_trajectory(o.trajectory);
+  if (!o.output.empty()) {  // fail before a long simulation, not after it
+    namespace fs = std::filesystem;
+    const fs::path out(o.output);
+    const fs::path dir = out.has_parent_path() ? out.parent_path() : fs::path(".");
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) throw core::Error(o.output + ": output directory does not exist");
+    if (fs::is_directory(out, ec)) throw core::Error(o.output + ": is a directory, expected a file name");
+  }
   const auto world = core::build_world(sc);
   int last_percent = -1;
   const ProgressCallback progress = [&](const ReplayProgress& p) {

@@ -451,6 +451,14 @@ int run_serve(const ServeOptions& o) {
   sigaddset(&sigs, SIGINT);
   pthread_sigmask(SIG_BLOCK, &sigs, nullptr);
 
+  {  // HOST:PORT with a port in [0, 65535], checked here so gRPC neither wraps nor logs it
+    const auto colon = o.listen.rfind(':');
+    const std::string port_text = colon == std::string::npos ? "" : o.listen.substr(colon + 1);
+    long long p = -1;
+    if (colon == std::string::npos || colon == 0 || !core::parse_int(port_text, p) || p < 0 || p > 65535 ||
+        port_text.find_first_not_of("0123456789") != std::string::npos)
+      throw Error(format_error("--listen", o.listen, "expected HOST:PORT with PORT in [0, 65535]"));
+  }
   Service service(o, self, root, tmp);
   grpc::ServerBuilder builder;
   int port = 0;

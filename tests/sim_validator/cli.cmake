@@ -15,6 +15,12 @@ pliant_validator_error(missing_scenario "nope\\.yaml: file not found" ARGS repla
 pliant_validator_error(missing_trajectory "nope\\.json" ARGS replay ${_sim_data}/foam.yaml ${_sim_data}/nope.json)
 pliant_validator_error(bad_setting "validation: speeed: unknown setting \\(known: world, implicit"
   ARGS replay ${_sim_data}/foam.yaml ${_sim_data}/nope.json --set speeed=1)
+pliant_validator_error(listen_port_range "--listen: 127\\.0\\.0\\.1:99999: expected HOST:PORT with PORT in \\[0, 65535\\]"
+  ARGS serve --listen 127.0.0.1:99999 --asset-root ${_sim_data})
+pliant_validator_error(listen_garbage "--listen: garbage: expected HOST:PORT" ARGS serve --listen garbage --asset-root ${_sim_data})
+pliant_validator_error(output_dir_missing "no/such/r\\.json: output directory does not exist"
+  ARGS replay ${_sim_data}/free_space.yaml ${_sim_work}/free_traj.json -o ${_sim_work}/no/such/r.json -q)
+set_tests_properties(validator_cli.output_dir_missing PROPERTIES DEPENDS validator_cli.plan_free_space)
 pliant_validator_error(unknown_subcommand "pliant-validator: error: .*see pliant-validator --help" ARGS frobnicate)
 
 # a trajectory planned in another scenario is refused, and the output file is left alone

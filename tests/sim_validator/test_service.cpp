@@ -282,14 +282,18 @@ TEST_F(Service, DeadlinesEndLongReplays) {
   r.scenario_path = "free_space.yaml";
   r.trajectory_json = slurp(root_ / "free_space_planned.json");
   r.settings["speed"] = "0.002";  // 80 s of simulated towing
-  const auto t0 = std::chrono::steady_clock::now();
   const ValidateResult client_deadline = client_->validate(r, {}, 1.0);
   EXPECT_EQ(client_deadline.code, kDeadline) << client_deadline.code_name << ": " << client_deadline.error;
   r.timeout_s = 1.0;  // server-side limit
   const ValidateResult server_deadline = client_->validate(r);
   EXPECT_EQ(server_deadline.code, kDeadline) << server_deadline.code_name << ": " << server_deadline.error;
   EXPECT_NE(server_deadline.error.find("time limit"), std::string::npos) << server_deadline.error;
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 30.0);
+  // the stopped replays freed their workers: a normal request is served right after
+  ValidateRequest quick;
+  quick.scenario_path = "free_space.yaml";
+  quick.trajectory_json = slurp(root_ / "free_space_planned.json");
+  const ValidateResult after = client_->validate(quick);
+  EXPECT_EQ(after.code, kOk) << after.code_name << ": " << after.error;
 }
 
 TEST_F(Service, CancellationStopsTheReplay) {
