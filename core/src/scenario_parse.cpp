@@ -371,12 +371,12 @@ ScenarioConfig parse_scenario(const std::string& text, const std::string& path, 
 
   if (top.has("validation")) {
     Field v = top.child("validation");
-    static const std::set<std::string> extra = {"angular_speed", "density", "damping", "solver_iterations",
-                                                "friction", "margin", "gravity", "implicit", "settle_time",
-                                                "settle_speed", "divergence_speed", "divergence_distance",
-                                                "max_sim_time", "max_tets"};
-    std::set<std::string> allowed = {"server", "world", "time_step", "substeps", "speed", "young_modulus",
-                                     "poisson_ratio"};
+    static const std::set<std::string> extra = {
+        "angular_speed", "density",  "damping",     "solver_iterations", "friction",         "margin",
+        "gravity",       "implicit", "settle_time", "settle_speed",      "divergence_speed", "divergence_distance",
+        "max_sim_time",  "max_tets"};
+    std::set<std::string> allowed = {"server", "world",         "time_step",    "substeps",
+                                     "speed",  "young_modulus", "poisson_ratio"};
     allowed.insert(extra.begin(), extra.end());
     v.expect_map(allowed);
     for (const std::string& key : extra) {

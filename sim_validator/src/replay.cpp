@@ -3,13 +3,6 @@
 // Bullet is compiled in double precision here (bullet-float64); no Bullet type leaves this file.
 #include "pliant/sim_validator/replay.h"
 
-#include "pliant/core/error.h"
-#include "pliant/core/mesh_io.h"
-#include "pliant/core/text.h"
-#include "pliant/core/voxelize.h"
-#include "pliant/sim_validator/tet_mesh.h"
-
-#include <btBulletDynamicsCommon.h>
 #include <BulletCollision/NarrowPhaseCollision/btGjkEpa2.h>
 #include <BulletSoftBody/btDeformableBodySolver.h>
 #include <BulletSoftBody/btDeformableGravityForce.h>
@@ -20,6 +13,7 @@
 #include <BulletSoftBody/btSoftBodyHelpers.h>
 #include <BulletSoftBody/btSoftBodyRigidBodyCollisionConfiguration.h>
 #include <BulletSoftBody/btSoftRigidDynamicsWorld.h>
+#include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
 #include <chrono>
@@ -31,12 +25,18 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "pliant/core/error.h"
+#include "pliant/core/mesh_io.h"
+#include "pliant/core/text.h"
+#include "pliant/core/voxelize.h"
+#include "pliant/sim_validator/tet_mesh.h"
+
 namespace pliant::sim_validator {
 
 namespace {
 /// btDeformableBodySolver with its Krylov solver limits exposed (they are protected in Bullet).
 class TunedDeformableSolver : public btDeformableBodySolver {
-public:
+ public:
   void set_krylov(int max_iterations) {
     m_cg.m_maxIterations = max_iterations;
     m_cr.m_maxIterations = max_iterations;
@@ -107,12 +107,12 @@ std::vector<std::pair<Eigen::Vector3i, Eigen::Vector3i>> greedy_boxes(const std:
         int x1 = i + 1;
         while (free_set(x1, j, k)) ++x1;
         int y1 = j + 1;
-        for (bool ok = true; ok; ) {
+        for (bool ok = true; ok;) {
           for (int x = i; x < x1 && ok; ++x) ok = free_set(x, y1, k);
           if (ok) ++y1;
         }
         int z1 = k + 1;
-        for (bool ok = true; ok; ) {
+        for (bool ok = true; ok;) {
           for (int y = j; y < y1 && ok; ++y)
             for (int x = i; x < x1 && ok; ++x) ok = free_set(x, y, z1);
           if (ok) ++z1;
@@ -128,12 +128,12 @@ std::vector<std::pair<Eigen::Vector3i, Eigen::Vector3i>> greedy_boxes(const std:
 /// Soft body bookkeeping: Bullet body plus our own tet mesh (same node order) and rest measures.
 struct SoftInfo {
   btSoftBody* body = nullptr;
-  TetMesh mesh;                       ///< rest nodes: world frame (env) or robot frame (robot)
-  std::vector<double> rest_volume;    ///< per tet
+  TetMesh mesh;                     ///< rest nodes: world frame (env) or robot frame (robot)
+  std::vector<double> rest_volume;  ///< per tet
   double total_rest_volume = 0.0;
   std::vector<Eigen::Vector3d> rest_world;  ///< env: rest positions in the world
-  std::vector<char> pinned;           ///< env: node fixed (mass 0)
-  std::vector<int> surface_nodes;     ///< nodes on boundary faces
+  std::vector<char> pinned;                 ///< env: node fixed (mass 0)
+  std::vector<int> surface_nodes;           ///< nodes on boundary faces
   bool robot = false;
 };
 
@@ -163,13 +163,16 @@ std::vector<std::array<int, 3>> boundary_faces(const TetMesh& m) {
   std::map<std::array<int, 3>, std::pair<std::array<int, 3>, int>> faces;
   for (const auto& t : m.tets) {
     // outward faces of a positively oriented tet (0,1,2,3)
-    const std::array<std::array<int, 3>, 4> fs = {{{t[0], t[2], t[1]}, {t[0], t[1], t[3]}, {t[1], t[2], t[3]}, {t[0], t[3], t[2]}}};
+    const std::array<std::array<int, 3>, 4> fs = {
+        {{t[0], t[2], t[1]}, {t[0], t[1], t[3]}, {t[1], t[2], t[3]}, {t[0], t[3], t[2]}}};
     for (const auto& f : fs) {
       std::array<int, 3> key = f;
       std::sort(key.begin(), key.end());
       auto it = faces.find(key);
-      if (it == faces.end()) faces.emplace(key, std::make_pair(f, 1));
-      else ++it->second.second;
+      if (it == faces.end())
+        faces.emplace(key, std::make_pair(f, 1));
+      else
+        ++it->second.second;
     }
   }
   std::vector<std::array<int, 3>> out;
@@ -183,7 +186,7 @@ struct Schedule {
   std::vector<std::size_t> end_step;  ///< step index at which waypoint i+1 is reached
   std::size_t total = 0;
   std::vector<core::Pose> poses;
-  std::vector<double> ds;             ///< |Δp| + r·Δθ per segment (for the integrals)
+  std::vector<double> ds;  ///< |Δp| + r·Δθ per segment (for the integrals)
 
   Eigen::Isometry3d at(std::size_t step) const {
     if (poses.size() == 1 || step >= total) return poses.back().isometry();
@@ -213,21 +216,23 @@ Schedule make_schedule(const std::vector<core::Waypoint>& wps, const ReplayConfi
     const double duration = std::max(len / c.speed, ang / omega);
     const double frames = std::ceil(duration / frame - 1e-9);
     if (frames * frame > c.max_sim_time)
-      throw Error(format_error("trajectory", "waypoints", "towing takes longer than max_sim_time = " + num(c.max_sim_time) + " s"));
+      throw Error(format_error("trajectory", "waypoints",
+                               "towing takes longer than max_sim_time = " + num(c.max_sim_time) + " s"));
     step += std::size_t(frames) * std::size_t(c.substeps);
     s.end_step.push_back(step);
     s.ds.push_back(len + radius * ang);
   }
   s.total = step;
   if (double(s.total) * c.time_step > c.max_sim_time)
-    throw Error(format_error("trajectory", "waypoints", "towing takes " + num(double(s.total) * c.time_step) +
-                                                            " s, more than max_sim_time = " + num(c.max_sim_time) + " s"));
+    throw Error(format_error("trajectory", "waypoints",
+                             "towing takes " + num(double(s.total) * c.time_step) +
+                                 " s, more than max_sim_time = " + num(c.max_sim_time) + " s"));
   return s;
 }
 
 /// Owns every Bullet object of one replay; destroyed in reverse order of creation.
 class Scene {
-public:
+ public:
   Scene(const core::World& world, const ReplayConfig& cfg, ReplayResult& info) : world_(world), cfg_(cfg) {
     res_ = world.grid->spec().resolution;
     density_ = cfg.density;
@@ -301,8 +306,10 @@ public:
   }
 
   void collect_garbage() {
-    if (fem_) fem_->getWorldInfo().m_sparsesdf.GarbageCollect();
-    else classic_->getWorldInfo().m_sparsesdf.GarbageCollect();
+    if (fem_)
+      fem_->getWorldInfo().m_sparsesdf.GarbageCollect();
+    else
+      classic_->getWorldInfo().m_sparsesdf.GarbageCollect();
   }
 
   /// Largest speed of any free node.
@@ -348,7 +355,8 @@ public:
       const Eigen::Isometry3d inv = pose_.inverse();
       const auto x = positions(robot_soft_->body);
       for (std::size_t i = 0; i < x.size(); ++i)
-        r.robot_max_displacement_m = std::max(r.robot_max_displacement_m, (inv * x[i] - robot_soft_->mesh.nodes[i]).norm());
+        r.robot_max_displacement_m =
+            std::max(r.robot_max_displacement_m, (inv * x[i] - robot_soft_->mesh.nodes[i]).norm());
     }
     for (const auto& s : soft_) {
       if (s.robot) continue;
@@ -358,7 +366,7 @@ public:
     }
   }
 
-private:
+ private:
   void build_world() {
     collision_config_ = std::make_unique<btSoftBodyRigidBodyCollisionConfiguration>();
     dispatcher_ = std::make_unique<btCollisionDispatcher>(collision_config_.get());
@@ -383,8 +391,8 @@ private:
       dyn_ = std::move(w);
     } else {
       constraint_solver_ = std::make_unique<btSequentialImpulseConstraintSolver>();
-      auto w = std::make_unique<btSoftRigidDynamicsWorld>(dispatcher_.get(), broadphase_.get(), constraint_solver_.get(),
-                                                          collision_config_.get());
+      auto w = std::make_unique<btSoftRigidDynamicsWorld>(dispatcher_.get(), broadphase_.get(),
+                                                          constraint_solver_.get(), collision_config_.get());
       w->setGravity(g);
       btSoftBodyWorldInfo& wi = w->getWorldInfo();
       wi.m_gravity = g;
@@ -404,10 +412,16 @@ private:
     const btScalar m = btScalar(std::min(1e-4, 0.01 * res_));
     std::unique_ptr<btCollisionShape> shape;
     switch (s.kind) {
-      case core::Shape::Kind::Box: shape = std::make_unique<btBoxShape>(bt(Eigen::Vector3d(0.5 * s.size))); shape->setMargin(m); break;
-      case core::Shape::Kind::Sphere: shape = std::make_unique<btSphereShape>(btScalar(s.radius)); break;
+      case core::Shape::Kind::Box:
+        shape = std::make_unique<btBoxShape>(bt(Eigen::Vector3d(0.5 * s.size)));
+        shape->setMargin(m);
+        break;
+      case core::Shape::Kind::Sphere:
+        shape = std::make_unique<btSphereShape>(btScalar(s.radius));
+        break;
       case core::Shape::Kind::Cylinder:
-        shape = std::make_unique<btCylinderShapeZ>(btVector3(btScalar(s.radius), btScalar(s.radius), btScalar(0.5 * s.height)));
+        shape = std::make_unique<btCylinderShapeZ>(
+            btVector3(btScalar(s.radius), btScalar(s.radius), btScalar(0.5 * s.height)));
         shape->setMargin(m);
         break;
       case core::Shape::Kind::Mesh: {
@@ -494,7 +508,8 @@ private:
       b->initializeDmInverse();
       b->m_tetraScratches.resize(b->m_tetras.size());
       b->m_tetraScratchesTn.resize(b->m_tetras.size());
-      b->m_cfg.collisions = btSoftBody::fCollision::SDF_RD | btSoftBody::fCollision::SDF_RDN | btSoftBody::fCollision::VF_DD;
+      b->m_cfg.collisions =
+          btSoftBody::fCollision::SDF_RD | btSoftBody::fCollision::SDF_RDN | btSoftBody::fCollision::VF_DD;
       b->initializeFaceTree();
       fem_->addSoftBody(b, group, mask);
       const double e = cfg_.young_modulus, nu = cfg_.poisson_ratio;
@@ -569,9 +584,9 @@ private:
       if (lattice.empty()) continue;
       tets += lattice.size() * 6;
       if (tets > cfg_.max_tets)
-        throw Error(format_error(world_.config.path, "environment." + env[i].name,
-                                 "soft environment needs more than max_tets = " + std::to_string(cfg_.max_tets) +
-                                     " tetrahedra"));
+        throw Error(format_error(
+            world_.config.path, "environment." + env[i].name,
+            "soft environment needs more than max_tets = " + std::to_string(cfg_.max_tets) + " tetrahedra"));
       TetMesh mesh = tetrahedralize_voxels(lattice, spec.resolution);
       for (auto& n : mesh.nodes) n += spec.origin;
       // pin nodes that touch a rigid voxel; else nodes on the grid boundary; else the lowest layer
@@ -626,9 +641,12 @@ private:
     if (hard) {
       const core::RobotSpec& spec = world_.config.robot;
       core::Shape shape;
-      if (spec.shape.kind == "box") shape = core::Shape::box(spec.shape.size);
-      else if (spec.shape.kind == "sphere") shape = core::Shape::sphere(spec.shape.radius);
-      else if (spec.shape.kind == "cylinder") shape = core::Shape::cylinder(spec.shape.radius, spec.shape.height);
+      if (spec.shape.kind == "box")
+        shape = core::Shape::box(spec.shape.size);
+      else if (spec.shape.kind == "sphere")
+        shape = core::Shape::sphere(spec.shape.radius);
+      else if (spec.shape.kind == "cylinder")
+        shape = core::Shape::cylinder(spec.shape.radius, spec.shape.height);
       else {
         core::MeshLoadOptions opt;
         opt.scale = spec.shape.scale;
@@ -655,8 +673,8 @@ private:
         if (rm.point(i).norm() <= best + 1e-9 * res) core_voxels.push_back(lattice[i]);
     }
     if (lattice.size() * 6 > cfg_.max_tets)
-      throw Error(format_error(world_.config.path, "robot", "robot needs more than max_tets = " +
-                                                                std::to_string(cfg_.max_tets) + " tetrahedra"));
+      throw Error(format_error(world_.config.path, "robot",
+                               "robot needs more than max_tets = " + std::to_string(cfg_.max_tets) + " tetrahedra"));
     TetMesh mesh = tetrahedralize_voxels(lattice, res);
     Eigen::AlignedBox3d core_box;
     for (const auto& k : core_voxels) {
@@ -685,8 +703,10 @@ private:
     core::Shape core_shape = core::Shape::box(2.0 * half);
     robot_body_ = add_rigid(make_shape(core_shape), bt(start * robot_offset_), true, kGroupCore, kAll & ~kGroupRobot);
     for (int n : anchored) {
-      if (fem_) s.body->appendDeformableAnchor(n, robot_body_);
-      else s.body->appendAnchor(n, robot_body_, true, 1);
+      if (fem_)
+        s.body->appendDeformableAnchor(n, robot_body_);
+      else
+        s.body->appendAnchor(n, robot_body_, true, 1);
       anchor_local_.push_back({n, s.mesh.nodes[std::size_t(n)]});
     }
     info.robot_tets = s.mesh.tets.size();
@@ -848,9 +868,12 @@ WorldKind world_kind_from_string(const std::string& s) {
 
 const char* to_string(ReplayStatus s) {
   switch (s) {
-    case ReplayStatus::Ok: return "ok";
-    case ReplayStatus::Diverged: return "diverged";
-    case ReplayStatus::Cancelled: return "cancelled";
+    case ReplayStatus::Ok:
+      return "ok";
+    case ReplayStatus::Diverged:
+      return "diverged";
+    case ReplayStatus::Cancelled:
+      return "cancelled";
   }
   return "?";
 }
@@ -899,10 +922,13 @@ void validate_config(const ReplayConfig& c) {
   check(in(c.gravity, -1e3, 1e3), "gravity", "must be in [-1000, 1000] m/s^2, got " + num(c.gravity));
   check(in(c.settle_time, 0.0, 600.0), "settle_time", "must be in [0, 600] s, got " + num(c.settle_time));
   check(in(c.settle_speed, 0.0, 1e3), "settle_speed", "must be in [0, 1000] m/s, got " + num(c.settle_speed));
-  check(in(c.divergence_speed, 1e-3, 1e6), "divergence_speed", "must be in [0.001, 1e6] m/s, got " + num(c.divergence_speed));
-  check(in(c.divergence_distance, 1e-3, 1e6), "divergence_distance", "must be in [0.001, 1e6] m, got " + num(c.divergence_distance));
+  check(in(c.divergence_speed, 1e-3, 1e6), "divergence_speed",
+        "must be in [0.001, 1e6] m/s, got " + num(c.divergence_speed));
+  check(in(c.divergence_distance, 1e-3, 1e6), "divergence_distance",
+        "must be in [0.001, 1e6] m, got " + num(c.divergence_distance));
   check(in(c.max_sim_time, 1e-3, 1e6), "max_sim_time", "must be in [0.001, 1e6] s, got " + num(c.max_sim_time));
-  check(c.max_tets >= 6 && c.max_tets <= 50000000, "max_tets", "must be in [6, 5e7], got " + std::to_string(c.max_tets));
+  check(c.max_tets >= 6 && c.max_tets <= 50000000, "max_tets",
+        "must be in [6, 5e7], got " + std::to_string(c.max_tets));
 }
 
 namespace {
@@ -949,9 +975,12 @@ void apply_setting(ReplayConfig& c, const std::string& key, const std::string& v
     return;
   }
   if (key == "implicit") {
-    if (value == "true" || value == "1") c.implicit = true;
-    else if (value == "false" || value == "0") c.implicit = false;
-    else throw Error(format_error("validation", key, "expected true or false, got '" + value + "'"));
+    if (value == "true" || value == "1")
+      c.implicit = true;
+    else if (value == "false" || value == "0")
+      c.implicit = false;
+    else
+      throw Error(format_error("validation", key, "expected true or false, got '" + value + "'"));
     return;
   }
   for (const auto& s : setting_table()) {
@@ -965,8 +994,10 @@ void apply_setting(ReplayConfig& c, const std::string& key, const std::string& v
       long long v = 0;
       if (!core::parse_int(value, v) || v < 0 || v > 100000000)
         throw Error(format_error("validation", key, "'" + value + "' is not an integer in [0, 1e8]"));
-      if (s.i) c.*(s.i) = int(v);
-      else c.*(s.z) = std::size_t(v);
+      if (s.i)
+        c.*(s.i) = int(v);
+      else
+        c.*(s.z) = std::size_t(v);
     }
     validate_config(c);
     return;

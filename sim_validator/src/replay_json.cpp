@@ -1,9 +1,8 @@
 // replay_json.cpp — the validation result JSON (format "pliant.validation", docs/formats.md).
-#include "pliant/sim_validator/replay.h"
-
+#include <cmath>
 #include <nlohmann/json.hpp>
 
-#include <cmath>
+#include "pliant/sim_validator/replay.h"
 
 namespace pliant::sim_validator {
 

@@ -1,17 +1,14 @@
 // main.cpp — the `pliant-validator` program: `replay` (one shot) and `serve` (gRPC service).
 // CLI11 is compiled in this translation unit only. Every failure prints one line
 // "pliant-validator: error: ..." and exits non-zero (1 bad input, 2 bad command line, 3 not ok).
-#include "replay_command.h"
-#include "serve.h"
-
-#include "pliant/core/error.h"
-#include "pliant/core/text.h"
-
 #include <CLI/CLI.hpp>
-
 #include <cstdio>
 #include <string>
 
+#include "pliant/core/error.h"
+#include "pliant/core/text.h"
+#include "replay_command.h"
+#include "serve.h"
 
 int main(int argc, char** argv) {
   using namespace pliant::sim_validator::tools;
@@ -43,7 +40,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "pliant-validator: error: %s (see pliant-validator --help)\n", pliant::core::one_line(e.what()).c_str());
+    std::fprintf(stderr, "pliant-validator: error: %s (see pliant-validator --help)\n",
+                 pliant::core::one_line(e.what()).c_str());
     return 2;
   }
   return pliant::core::run_reporting_errors("pliant-validator", [&]() -> int {

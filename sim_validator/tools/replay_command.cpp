@@ -2,15 +2,15 @@
 // trajectory in Bullet and write the validation result JSON atomically.
 #include "replay_command.h"
 
-#include "pliant/core/error.h"
-#include "pliant/core/scenario.h"
-#include "pliant/core/trajectory.h"
-#include "pliant/sim_validator/replay.h"
-
 #include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
+
+#include "pliant/core/error.h"
+#include "pliant/core/scenario.h"
+#include "pliant/core/trajectory.h"
+#include "pliant/sim_validator/replay.h"
 
 namespace pliant::sim_validator::tools {
 
@@ -43,7 +43,8 @@ int run_replay(const ReplayOptions& o) {
     if (o.quiet || p.total_steps == 0) return true;
     const int percent = int(100.0 * double(p.step) / double(p.total_steps));
     if (percent / 10 != last_percent / 10) {
-      std::fprintf(stderr, "\r%s %3d%%  waypoint %zu/%zu  sim %.2f s", p.phase, percent, p.waypoint, p.waypoints, p.sim_time);
+      std::fprintf(stderr, "\r%s %3d%%  waypoint %zu/%zu  sim %.2f s", p.phase, percent, p.waypoint, p.waypoints,
+                   p.sim_time);
       last_percent = percent;
     }
     return true;
@@ -51,11 +52,12 @@ int run_replay(const ReplayOptions& o) {
   const ReplayResult r = replay(*world, traj, cfg, progress);
   if (!o.quiet) std::fprintf(stderr, "\n");
   if (!o.output.empty()) core::write_text_file_atomic(o.output, result_to_json(r));
-  std::printf("status %s  waypoints %zu  sim_cost %.6g m^3*m  max robot loss %.4g m^3  max env loss %.4g m^3  "
-              "residual env %.4g m^3  steps %zu  sim %.2f s  wall %.2f s (%.1fx real time)\n",
-              to_string(r.status), r.waypoints.size(), r.totals.sim_cost, r.totals.max_robot_volume_lost_m3,
-              r.totals.max_env_volume_lost_m3, r.residual.env_volume_lost_m3, r.totals.steps, r.totals.sim_time,
-              r.totals.wall_time, r.totals.real_time_factor);
+  std::printf(
+      "status %s  waypoints %zu  sim_cost %.6g m^3*m  max robot loss %.4g m^3  max env loss %.4g m^3  "
+      "residual env %.4g m^3  steps %zu  sim %.2f s  wall %.2f s (%.1fx real time)\n",
+      to_string(r.status), r.waypoints.size(), r.totals.sim_cost, r.totals.max_robot_volume_lost_m3,
+      r.totals.max_env_volume_lost_m3, r.residual.env_volume_lost_m3, r.totals.steps, r.totals.sim_time,
+      r.totals.wall_time, r.totals.real_time_factor);
   if (r.status != ReplayStatus::Ok) {
     std::fprintf(stderr, "pliant-validator: error: %s\n", r.message.c_str());
     return 3;

@@ -10,11 +10,11 @@ namespace pliant::sim_validator::tools {
 struct ReplayOptions {
   std::string scenario;
   std::string trajectory;
-  std::string output;              ///< result JSON path, empty = none
-  std::string variant;             ///< scenario variant the trajectory was planned with
-  std::vector<std::string> sets;   ///< key=value overrides of the validation settings
+  std::string output;             ///< result JSON path, empty = none
+  std::string variant;            ///< scenario variant the trajectory was planned with
+  std::vector<std::string> sets;  ///< key=value overrides of the validation settings
   bool quiet = false;
-  int progress_fd = -1;             ///< write "step total sim_time waypoint waypoints phase" lines here
+  int progress_fd = -1;  ///< write "step total sim_time waypoint waypoints phase" lines here
 };
 
 /// @brief Run the replay; returns the exit status (0 ok, 3 diverged or cancelled).

@@ -3,18 +3,8 @@
 // progress, deadlines, cancellation, and SIGTERM draining.
 #include "serve.h"
 
-#include "pliant/core/error.h"
-#include "pliant/core/text.h"
-#include "pliant/core/scenario.h"
-#include "pliant/core/trajectory.h"
-#include "pliant/sim_validator/replay.h"
-
-#include "pliant_validator.grpc.pb.h"
-
-#include <grpcpp/grpcpp.h>
-#include <nlohmann/json.hpp>
-
 #include <fcntl.h>
+#include <grpcpp/grpcpp.h>
 #include <poll.h>
 #include <pthread.h>
 #include <signal.h>
@@ -30,8 +20,16 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
+
+#include "pliant/core/error.h"
+#include "pliant/core/scenario.h"
+#include "pliant/core/text.h"
+#include "pliant/core/trajectory.h"
+#include "pliant/sim_validator/replay.h"
+#include "pliant_validator.grpc.pb.h"
 
 extern char** environ;
 
@@ -125,7 +123,7 @@ struct Child {
 };
 
 class Service final : public pb::Validator::Service {
-public:
+ public:
   Service(const ServeOptions& o, std::string self, fs::path root, fs::path tmp)
       : opt_(o), self_(std::move(self)), root_(std::move(root)), tmp_(std::move(tmp)) {}
 
@@ -149,7 +147,8 @@ public:
     rep->set_max_request_bytes(max_bytes());
     rep->set_max_request_seconds(opt_.max_request_seconds);
     const auto j = nlohmann::json::parse(defaults_json());
-    for (const auto& [k, v] : j.items()) (*rep->mutable_default_settings())[k] = v.is_string() ? v.get<std::string>() : v.dump();
+    for (const auto& [k, v] : j.items())
+      (*rep->mutable_default_settings())[k] = v.is_string() ? v.get<std::string>() : v.dump();
     for (const auto& n : setting_names()) rep->add_settings(n);
     rep->set_default_world("fem");
     return grpc::Status::OK;
@@ -163,7 +162,7 @@ public:
     return st;
   }
 
-private:
+ private:
   std::uint64_t max_bytes() const { return std::uint64_t(opt_.max_request_mb * 1024.0 * 1024.0); }
 
   static std::string defaults_json() {
@@ -200,8 +199,8 @@ private:
                      std::to_string(max_bytes()) + " bytes (--max-request-mb)");
     if (!std::isfinite(req->timeout_s()) || req->timeout_s() < 0.0)
       return invalid("timeout_s must be a finite number >= 0");
-    const double limit = req->timeout_s() > 0.0 ? std::min(req->timeout_s(), opt_.max_request_seconds)
-                                                 : opt_.max_request_seconds;
+    const double limit =
+        req->timeout_s() > 0.0 ? std::min(req->timeout_s(), opt_.max_request_seconds) : opt_.max_request_seconds;
     if (req->trajectory_path().empty() == req->trajectory_json().empty())
       return invalid("give exactly one of trajectory_path or trajectory_json");
     if (req->variant().size() > 256) return invalid("variant: longer than 256 characters");
@@ -227,7 +226,8 @@ private:
       for (const auto& ob : sc.environment)
         if (ob.shape.kind == "mesh") meshes.push_back({"environment." + ob.name, ob.shape.mesh_resolved});
       if (sc.robot.shape.kind == "mesh") meshes.push_back({"robot", sc.robot.shape.mesh_resolved});
-      if (sc.robot.has_core && sc.robot.core_shape.kind == "mesh") meshes.push_back({"robot.core", sc.robot.core_shape.mesh_resolved});
+      if (sc.robot.has_core && sc.robot.core_shape.kind == "mesh")
+        meshes.push_back({"robot.core", sc.robot.core_shape.mesh_resolved});
       for (const auto& [field, path] : meshes) {
         std::string mwhy;
         if (resolve(root_, path, field.c_str(), mwhy).empty()) return invalid("scenario " + mwhy);
@@ -272,8 +272,8 @@ private:
         }
         if (since(t0) > limit) {
           --queued_;
-          return grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED, "server time limit of " + std::to_string(limit) +
-                                                                       " s exceeded while queued");
+          return grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED,
+                              "server time limit of " + std::to_string(limit) + " s exceeded while queued");
         }
         if (since(last) >= 1.0) {
           last = Clock::now();
@@ -336,8 +336,10 @@ private:
       if (n > 0) {
         char chunk[4096];
         const ssize_t got = read(child.progress_fd, chunk, sizeof chunk);
-        if (got <= 0) eof = true;
-        else buf.append(chunk, std::size_t(got));
+        if (got <= 0)
+          eof = true;
+        else
+          buf.append(chunk, std::size_t(got));
         std::size_t nl;
         std::string latest;
         while ((nl = buf.find('\n')) != std::string::npos) {
@@ -384,7 +386,8 @@ private:
       return grpc::Status(grpc::StatusCode::INTERNAL, "replay process ended by signal " +
                                                           std::to_string(WIFSIGNALED(wstatus) ? WTERMSIG(wstatus) : 0));
     const int code = WEXITSTATUS(wstatus);
-    if (code != 0 && code != 3) return invalid(err.empty() ? "replay failed with exit status " + std::to_string(code) : err);
+    if (code != 0 && code != 3)
+      return invalid(err.empty() ? "replay failed with exit status " + std::to_string(code) : err);
     const std::string text = read_file(out_file);
     nlohmann::json j;
     try {
@@ -425,7 +428,8 @@ private:
 int run_serve(const ServeOptions& o) {
   using core::Error;
   using core::format_error;
-  if (o.workers < 1 || o.workers > 256) throw Error(format_error("--workers", std::to_string(o.workers), "must be in [1, 256]"));
+  if (o.workers < 1 || o.workers > 256)
+    throw Error(format_error("--workers", std::to_string(o.workers), "must be in [1, 256]"));
   if (!(o.max_request_mb > 0.0 && o.max_request_mb <= 1024.0))
     throw Error(format_error("--max-request-mb", std::to_string(o.max_request_mb), "must be in (0, 1024]"));
   if (!(o.max_request_seconds > 0.0)) throw Error(format_error("--max-request-seconds", "", "must be > 0"));

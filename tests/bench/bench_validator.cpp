@@ -3,12 +3,12 @@
 // CostField::evaluate of the same state in the same run, and replay speed against real time.
 #include <benchmark/benchmark.h>
 
+#include <chrono>
+#include <sstream>
+
 #include "pliant/core/scenario.h"
 #include "pliant/core/trajectory.h"
 #include "pliant/sim_validator/replay.h"
-
-#include <chrono>
-#include <sstream>
 
 using namespace pliant;
 
@@ -24,12 +24,14 @@ std::unique_ptr<core::World> make_world(int n, bool soft_robot) {
   const double gy = 0.04 + 0.5 * s + 0.01 + s + 0.02;  // robot, gap, foam, backing
   std::ostringstream y;
   y << "name: bench_" << n << (soft_robot ? "_soft" : "_hard") << "\n"
-    << "grid: {origin: [0, 0, 0], size: [" << s + 0.04 << ", " << gy + 0.02 << ", " << s + 0.04 << "], resolution: " << r << "}\n"
+    << "grid: {origin: [0, 0, 0], size: [" << s + 0.04 << ", " << gy + 0.02 << ", " << s + 0.04
+    << "], resolution: " << r << "}\n"
     << "environment:\n"
     << "  - {name: backing, shape: box, size: [" << s + 0.04 << ", 0.02, " << s + 0.04 << "], pose: {position: ["
     << 0.5 * s + 0.02 << ", " << gy - 0.01 << ", " << 0.5 * s + 0.02 << "]}, material: rigid}\n"
-    << "  - {name: foam, shape: box, size: [" << s << ", " << s << ", " << s << "], pose: {position: [" << 0.5 * s + 0.02
-    << ", " << gy - 0.02 - 0.5 * s << ", " << 0.5 * s + 0.02 << "]}, material: {deformability: 0.6, sensitivity: 1}}\n"
+    << "  - {name: foam, shape: box, size: [" << s << ", " << s << ", " << s << "], pose: {position: ["
+    << 0.5 * s + 0.02 << ", " << gy - 0.02 - 0.5 * s << ", " << 0.5 * s + 0.02
+    << "]}, material: {deformability: 0.6, sensitivity: 1}}\n"
     << "robot:\n";
   if (soft_robot)
     y << "  {shape: box, size: [" << e << ", " << e << ", " << e << "], material: {deformability: 0.5, sensitivity: 2},"
@@ -95,6 +97,12 @@ void BM_ReplayStep(benchmark::State& state) {
 }  // namespace
 
 // {voxels per foam cube edge, soft robot}: foam 4³·6 = 384 or 7³·6 = 2 058 tets; soft robot 384 or 1 296
-BENCHMARK(BM_ReplayStep)->Args({4, 0})->Args({7, 0})->Args({4, 1})->Args({7, 1})->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_ReplayStep)
+    ->Args({4, 0})
+    ->Args({7, 0})
+    ->Args({4, 1})
+    ->Args({7, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2);
 
 BENCHMARK_MAIN();

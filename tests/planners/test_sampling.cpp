@@ -255,3 +255,23 @@ TEST(SamplingPlannersTree, PlannerDataEdgesCarryTheCostChange) {
   EXPECT_GT(uphill, 0u);  // the tree climbed into the wall somewhere
   EXPECT_GT(planner->stats().at("transition_tests"), 0.0);
 }
+
+TEST(SamplingPlannersParams, NFailMaxDrivesTheTemperature) {
+  // nFailMax = 1 heats after every second rejection; nFailMax = 1000 practically never: the final
+  // temperature and the search differ (same seed), and the slow-heating run needs more iterations
+  planners::register_builtin_planners();
+  auto w = wall(false);
+  PlanRequest req = wall_request(*w);
+  req.seed = 3;
+  const PlanResult fast = create_planner("trrt", {{"max_states_failed", "1"}})->solve(req);
+  const PlanResult slow =
+      create_planner("trrt", {{"max_states_failed", "1000"}, {"max_iterations", "20000"}})->solve(req);
+  ASSERT_EQ(fast.status, PlanStatus::Solved);
+  EXPECT_GT(fast.stats.at("temperature"), 1e-6);  // it had to heat up to climb into a hole
+  if (slow.status == PlanStatus::Solved) {
+    EXPECT_GT(slow.stats.at("iterations"), fast.stats.at("iterations"));
+  } else {
+    EXPECT_EQ(slow.status, PlanStatus::IterationLimit);
+  }
+  EXPECT_NE(fast.stats.at("temperature"), slow.stats.at("temperature"));
+}

@@ -1,16 +1,16 @@
 // test_replay.cpp — Bullet replay: volume loss in free space, through holes, hard/soft contact,
 // recovery, divergence, determinism and input checks (tests/sim_validator/data/*.yaml).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
 #include "pliant/core/error.h"
 #include "pliant/core/scenario.h"
 #include "pliant/core/trajectory.h"
 #include "pliant/sim_validator/replay.h"
-
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
-
-#include <cstdio>
-#include <fstream>
-#include <sstream>
 
 using namespace pliant;
 using namespace pliant::sim_validator;
@@ -42,13 +42,14 @@ core::TrajectoryFile line(const core::World& w, const std::vector<Eigen::Vector3
 }
 
 void print(const char* what, const ReplayResult& r) {
-  std::printf("%s: status %s robot max %.3g m3 (%.3g) env max %.3g m3 res env %.3g res robot %.3g pen %.3g inv %zu "
-              "sim_cost %.3g steps %zu wall %.2f s rtf %.1f tets %zu/%zu %s\n",
-              what, to_string(r.status), r.totals.max_robot_volume_lost_m3,
-              r.robot_rest_volume_m3 > 0 ? r.totals.max_robot_volume_lost_m3 / r.robot_rest_volume_m3 : 0.0,
-              r.totals.max_env_volume_lost_m3, r.residual.env_volume_lost_m3, r.residual.robot_volume_lost_m3,
-              r.totals.max_penetration_m, r.totals.max_inverted_tets, r.totals.sim_cost, r.totals.steps,
-              r.totals.wall_time, r.totals.real_time_factor, r.robot_tets, r.env_tets, r.message.c_str());
+  std::printf(
+      "%s: status %s robot max %.3g m3 (%.3g) env max %.3g m3 res env %.3g res robot %.3g pen %.3g inv %zu "
+      "sim_cost %.3g steps %zu wall %.2f s rtf %.1f tets %zu/%zu %s\n",
+      what, to_string(r.status), r.totals.max_robot_volume_lost_m3,
+      r.robot_rest_volume_m3 > 0 ? r.totals.max_robot_volume_lost_m3 / r.robot_rest_volume_m3 : 0.0,
+      r.totals.max_env_volume_lost_m3, r.residual.env_volume_lost_m3, r.residual.robot_volume_lost_m3,
+      r.totals.max_penetration_m, r.totals.max_inverted_tets, r.totals.sim_cost, r.totals.steps, r.totals.wall_time,
+      r.totals.real_time_factor, r.robot_tets, r.env_tets, r.message.c_str());
 }
 
 }  // namespace
@@ -95,7 +96,7 @@ TEST(Replay, HardRobotInFoam) {
   EXPECT_TRUE(r.robot_hard);
   EXPECT_EQ(r.env_soft_bodies, 1u);
   EXPECT_EQ(r.env_tets, 648u);
-  EXPECT_GT(r.env_pinned_nodes, 0u);  // glued to the backing
+  EXPECT_GT(r.env_pinned_nodes, 0u);                                        // glued to the backing
   EXPECT_GT(r.totals.max_env_volume_lost_m3, 0.05 * r.env_rest_volume_m3);  // a 15 mm press into 30 mm foam
   EXPECT_EQ(r.totals.max_robot_volume_lost_m3, 0.0);
   EXPECT_LT(r.totals.max_penetration_m, 0.002);
@@ -299,7 +300,8 @@ TEST(Replay, ScenarioValidationSectionCarriesEverySetting) {
   const auto pos = yaml.find("validation: {speed: 0.05}");
   ASSERT_NE(pos, std::string::npos);
   std::string good = yaml;
-  good.replace(pos, 25, "validation: {speed: 0.05, damping: 0.02, solver_iterations: 30, implicit: false, settle_time: 0.25}");
+  good.replace(pos, 25,
+               "validation: {speed: 0.05, damping: 0.02, solver_iterations: 30, implicit: false, settle_time: 0.25}");
   const ReplayConfig c = config_from_scenario(core::parse_scenario(good, base));
   EXPECT_DOUBLE_EQ(c.damping, 0.02);
   EXPECT_EQ(c.solver_iterations, 30);

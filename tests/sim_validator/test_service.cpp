@@ -2,11 +2,7 @@
 // loopback port, a trajectory planned by `pliant plan`, and each robustness rule of issue 5
 // (malformed/oversized requests, asset-root confinement, deadlines, cancellation, 8 concurrent
 // clients, SIGTERM draining), checking after each that the server still serves.
-#include "pliant/sim_validator/client.h"
-
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
-
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -17,8 +13,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
+
+#include "pliant/sim_validator/client.h"
 
 extern char** environ;
 
@@ -38,12 +37,12 @@ std::string slurp(const fs::path& p) {
 
 /// A pliant-validator serve process on 127.0.0.1:<free port>.
 class Server {
-public:
+ public:
   Server(const fs::path& root, std::vector<std::string> extra = {}) {
     int out[2];
     if (pipe(out) != 0) throw std::runtime_error("pipe");
-    std::vector<std::string> args = {PLIANT_VALIDATOR_EXE, "serve", "--listen", "127.0.0.1:0", "--workers", "2",
-                                     "--asset-root", root.string()};
+    std::vector<std::string> args = {PLIANT_VALIDATOR_EXE, "serve", "--listen",     "127.0.0.1:0",
+                                     "--workers",          "2",     "--asset-root", root.string()};
     args.insert(args.end(), extra.begin(), extra.end());
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
@@ -52,7 +51,8 @@ public:
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_adddup2(&fa, out[1], 1);
     posix_spawn_file_actions_addclose(&fa, out[0]);
-    if (posix_spawn(&pid_, PLIANT_VALIDATOR_EXE, &fa, nullptr, argv.data(), environ) != 0) throw std::runtime_error("spawn");
+    if (posix_spawn(&pid_, PLIANT_VALIDATOR_EXE, &fa, nullptr, argv.data(), environ) != 0)
+      throw std::runtime_error("spawn");
     posix_spawn_file_actions_destroy(&fa);
     close(out[1]);
     FILE* f = fdopen(out[0], "r");
@@ -86,7 +86,7 @@ public:
     return -1;
   }
 
-private:
+ private:
   pid_t pid_ = -1;
   int port_ = 0;
   std::string address_;
@@ -104,7 +104,7 @@ std::string line_json(const nlohmann::json& planned, int n, double y0, double y1
 }
 
 class Service : public ::testing::Test {
-protected:
+ protected:
   static void SetUpTestSuite() {
     root_ = fs::temp_directory_path() / ("pliant_service_test_" + std::to_string(getpid()));
     fs::remove_all(root_);
@@ -251,11 +251,14 @@ TEST_F(Service, OversizedRequestIsInvalidArgument) {
 }
 
 TEST_F(Service, PathsStayInsideTheAssetRoot) {
-  const auto expect_invalid = [&](const std::string& scenario, const std::string& traj_path, const std::string& needle) {
+  const auto expect_invalid = [&](const std::string& scenario, const std::string& traj_path,
+                                  const std::string& needle) {
     ValidateRequest r;
     r.scenario_path = scenario;
-    if (traj_path.empty()) r.trajectory_json = slurp(root_ / "free_space_planned.json");
-    else r.trajectory_path = traj_path;
+    if (traj_path.empty())
+      r.trajectory_json = slurp(root_ / "free_space_planned.json");
+    else
+      r.trajectory_path = traj_path;
     const ValidateResult res = client_->validate(r);
     EXPECT_EQ(res.code, kInvalid) << scenario << " " << traj_path << " → " << res.code_name << ": " << res.error;
     EXPECT_NE(res.error.find(needle), std::string::npos) << res.error;
@@ -302,7 +305,8 @@ TEST_F(Service, CancellationStopsTheReplay) {
   r.trajectory_json = slurp(root_ / "free_space_planned.json");
   r.settings["speed"] = "0.002";
   int seen = 0;
-  const ValidateResult res = client_->validate(r, [&](const ValidateProgress& p) { return p.phase != "tow" || ++seen < 3; });
+  const ValidateResult res =
+      client_->validate(r, [&](const ValidateProgress& p) { return p.phase != "tow" || ++seen < 3; });
   EXPECT_EQ(res.code, kCancelled) << res.code_name << ": " << res.error;
   EXPECT_EQ(seen, 3);
   // TearDown checks that the server's worker is free again (the child was killed)

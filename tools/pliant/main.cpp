@@ -9,7 +9,6 @@
 #include "pliant/core/error.h"
 #include "pliant/core/text.h"
 
-
 int main(int argc, char** argv) {
   using namespace pliant::tools;
   CLI::App app{"pliant — motion planning through and with deformable objects, no physical simulation"};
@@ -75,7 +74,8 @@ int main(int argc, char** argv) {
   ValidateOptions vo;
   auto* validate = app.add_subcommand("validate", "replay a trajectory on a running pliant-validator (Bullet)");
   validate->add_option("trajectory", vo.trajectory, "trajectory JSON (pliant plan -o)")->required();
-  validate->add_option("--server", vo.server, "HOST:PORT of pliant-validator serve (default: the scenario's validation.server)");
+  validate->add_option("--server", vo.server,
+                       "HOST:PORT of pliant-validator serve (default: the scenario's validation.server)");
   validate->add_option("--scenario", vo.scenario, "scenario path as the server sees it (default: the trajectory's)");
   validate->add_option("--variant", vo.variant, "scenario variant the trajectory was planned with");
   validate->add_option("--set", vo.sets, "simulation setting key=value (repeatable; docs/protocol.md)");

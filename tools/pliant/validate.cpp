@@ -1,17 +1,16 @@
 // validate.cpp — `pliant validate TRAJ --server HOST:PORT -o result.json`: send a trajectory to a
 // running pliant-validator (docs/protocol.md), show its progress, write the validation result.
-#include "commands.h"
-
-#include "pliant/core/error.h"
-#include "pliant/core/text.h"
-#include "pliant/core/trajectory.h"
-#include "pliant/sim_validator/client.h"
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include "commands.h"
+#include "pliant/core/error.h"
+#include "pliant/core/text.h"
+#include "pliant/core/trajectory.h"
+#include "pliant/sim_validator/client.h"
 
 namespace pliant::tools {
 
@@ -28,8 +27,8 @@ int run_validate(const ValidateOptions& o) {
     if (std::filesystem::is_regular_file(traj.scenario_path, ec))
       server = core::load_scenario(traj.scenario_path, o.variant).validation.server;
     if (server.empty())
-      throw Error(format_error("--server", "", "give the validator's HOST:PORT (or set validation.server in " +
-                                                   traj.scenario_path + ")"));
+      throw Error(format_error(
+          "--server", "", "give the validator's HOST:PORT (or set validation.server in " + traj.scenario_path + ")"));
   }
   std::ifstream in(o.trajectory, std::ios::binary);
   std::ostringstream text;
@@ -60,10 +59,11 @@ int run_validate(const ValidateOptions& o) {
   if (!o.quiet && r.progress_messages > 0) std::fprintf(stderr, "\n");
   if (!r.ok()) throw Error(format_error("server " + server, r.code_name, r.error));
   if (!o.output.empty()) core::write_text_file_atomic(o.output, r.result_json);
-  std::printf("status %s  waypoints %llu  sim_cost %.6g m^3*m  max robot loss %.4g m^3  max env loss %.4g m^3  "
-              "sim %.2f s  wall %.2f s\n",
-              r.status.c_str(), (unsigned long long)r.waypoints, r.sim_cost, r.max_robot_volume_lost_m3,
-              r.max_env_volume_lost_m3, r.sim_time, r.wall_time);
+  std::printf(
+      "status %s  waypoints %llu  sim_cost %.6g m^3*m  max robot loss %.4g m^3  max env loss %.4g m^3  "
+      "sim %.2f s  wall %.2f s\n",
+      r.status.c_str(), (unsigned long long)r.waypoints, r.sim_cost, r.max_robot_volume_lost_m3,
+      r.max_env_volume_lost_m3, r.sim_time, r.wall_time);
   if (r.status != "ok") {
     std::fprintf(stderr, "pliant: error: validation %s: %s\n", r.status.c_str(), r.message.c_str());
     return 3;

@@ -1,11 +1,11 @@
 // client.cpp — the pliant-validator gRPC client (generated stubs from proto/pliant_validator.proto).
 #include "pliant/sim_validator/client.h"
 
-#include "pliant_validator.grpc.pb.h"
-
 #include <grpcpp/grpcpp.h>
 
 #include <chrono>
+
+#include "pliant_validator.grpc.pb.h"
 
 namespace pliant::sim_validator {
 
@@ -25,10 +25,11 @@ void set_deadline(grpc::ClientContext& ctx, double seconds) {
 }  // namespace
 
 std::string grpc_code_name(int code) {
-  static const char* names[] = {"OK", "CANCELLED", "UNKNOWN", "INVALID_ARGUMENT", "DEADLINE_EXCEEDED",
-                                "NOT_FOUND", "ALREADY_EXISTS", "PERMISSION_DENIED", "RESOURCE_EXHAUSTED",
-                                "FAILED_PRECONDITION", "ABORTED", "OUT_OF_RANGE", "UNIMPLEMENTED", "INTERNAL",
-                                "UNAVAILABLE", "DATA_LOSS", "UNAUTHENTICATED"};
+  static const char* names[] = {
+      "OK",        "CANCELLED",      "UNKNOWN",           "INVALID_ARGUMENT",   "DEADLINE_EXCEEDED",
+      "NOT_FOUND", "ALREADY_EXISTS", "PERMISSION_DENIED", "RESOURCE_EXHAUSTED", "FAILED_PRECONDITION",
+      "ABORTED",   "OUT_OF_RANGE",   "UNIMPLEMENTED",     "INTERNAL",           "UNAVAILABLE",
+      "DATA_LOSS", "UNAUTHENTICATED"};
   if (code >= 0 && code < int(sizeof names / sizeof names[0])) return names[code];
   return "CODE_" + std::to_string(code);
 }

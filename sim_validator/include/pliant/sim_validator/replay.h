@@ -5,13 +5,13 @@
 // appears in this header; the simulation lives in replay.cpp.
 #pragma once
 
-#include "pliant/core/scenario.h"
-#include "pliant/core/trajectory.h"
-
 #include <cstddef>
 #include <functional>
 #include <string>
 #include <vector>
+
+#include "pliant/core/scenario.h"
+#include "pliant/core/trajectory.h"
 
 namespace pliant::sim_validator {
 
@@ -28,29 +28,29 @@ WorldKind world_kind_from_string(const std::string& s);
 /// rest are validator defaults (docs/protocol.md lists them all).
 struct ReplayConfig {
   WorldKind world = WorldKind::Fem;
-  double time_step = 1.0 / 240.0;   ///< seconds per Bullet step
-  int substeps = 4;                 ///< Bullet steps per frame (the tow schedule advances per frame)
-  double speed = 0.05;              ///< towing speed along the path, m/s
-  double young_modulus = 5.0e4;     ///< Pa
-  double poisson_ratio = 0.3;       ///< [0, 0.499]
+  double time_step = 1.0 / 240.0;  ///< seconds per Bullet step
+  int substeps = 4;                ///< Bullet steps per frame (the tow schedule advances per frame)
+  double speed = 0.05;             ///< towing speed along the path, m/s
+  double young_modulus = 5.0e4;    ///< Pa
+  double poisson_ratio = 0.3;      ///< [0, 0.499]
 
-  double angular_speed = 0.0;       ///< rad/s; 0 = speed / robot radius
+  double angular_speed = 0.0;  ///< rad/s; 0 = speed / robot radius
   /// kg/m³ of every soft body; 0 = automatic mass scaling, ρ = (λ + 2μ)·(time_step / voxel)², the
   /// lightest density at which explicit FEM steps stay stable (towing is quasi-static).
   double density = 0.0;
-  double damping = 0.01;            ///< Neo-Hookean (Rayleigh) damping coefficient
-  int solver_iterations = 15;       ///< cap of Bullet's Krylov (CG/CR) iterations per FEM step; Bullet's
-                                    ///< own 300 changes volume loss by < 3 % at 3-4x the time (docs/benchmarks.md)
-  double friction = 0.5;            ///< soft-body dynamic friction [0, 1]
-  double margin = 0.25;             ///< soft collision margin, in voxels (toolchain: voxel scale)
-  double gravity = 0.0;             ///< m/s² along −z (the planner has no gravity; 0 by default)
-  bool implicit = false;            ///< implicit (backward Euler) elasticity in the FEM world
-  double settle_time = 0.5;         ///< seconds simulated after the path, robot held at the goal
-  double settle_speed = 1.0e-3;     ///< settling ends early once every node is slower (m/s)
-  double divergence_speed = 20.0;   ///< a node faster than this (m/s) ⇒ diverged
-  double divergence_distance = 1.0; ///< a node this far (m) outside the grid bounds ⇒ diverged
-  double max_sim_time = 3600.0;     ///< refuse paths whose tow would take longer (simulated s)
-  std::size_t max_tets = 200000;    ///< refuse scenes with more tetrahedra than this
+  double damping = 0.01;             ///< Neo-Hookean (Rayleigh) damping coefficient
+  int solver_iterations = 15;        ///< cap of Bullet's Krylov (CG/CR) iterations per FEM step; Bullet's
+                                     ///< own 300 changes volume loss by < 3 % at 3-4x the time (docs/benchmarks.md)
+  double friction = 0.5;             ///< soft-body dynamic friction [0, 1]
+  double margin = 0.25;              ///< soft collision margin, in voxels (toolchain: voxel scale)
+  double gravity = 0.0;              ///< m/s² along −z (the planner has no gravity; 0 by default)
+  bool implicit = false;             ///< implicit (backward Euler) elasticity in the FEM world
+  double settle_time = 0.5;          ///< seconds simulated after the path, robot held at the goal
+  double settle_speed = 1.0e-3;      ///< settling ends early once every node is slower (m/s)
+  double divergence_speed = 20.0;    ///< a node faster than this (m/s) ⇒ diverged
+  double divergence_distance = 1.0;  ///< a node this far (m) outside the grid bounds ⇒ diverged
+  double max_sim_time = 3600.0;      ///< refuse paths whose tow would take longer (simulated s)
+  std::size_t max_tets = 200000;     ///< refuse scenes with more tetrahedra than this
 };
 
 /// @brief Defaults with the scenario's `validation` section applied.
@@ -66,47 +66,47 @@ std::vector<std::string> setting_names();
 
 /// @brief Measures taken when the tow reaches a waypoint.
 struct WaypointMeasure {
-  std::size_t index = 0;               ///< waypoint index in the trajectory
-  std::size_t step = 0;                ///< Bullet steps done so far
-  double sim_time = 0.0;               ///< simulated seconds
-  double planned_cost = 0.0;           ///< Eq. 1 cost from the trajectory file (NaN if null)
-  double robot_volume_lost_m3 = 0.0;   ///< Σ over robot tets of max(0, V_rest − V)
-  double robot_volume_lost_ratio = 0.0;///< … / robot rest volume
-  double env_volume_lost_m3 = 0.0;     ///< same over every soft environment body
-  double env_volume_lost_ratio = 0.0;  ///< … / soft environment rest volume
-  std::size_t robot_inverted_tets = 0; ///< tets with non-positive volume
+  std::size_t index = 0;                 ///< waypoint index in the trajectory
+  std::size_t step = 0;                  ///< Bullet steps done so far
+  double sim_time = 0.0;                 ///< simulated seconds
+  double planned_cost = 0.0;             ///< Eq. 1 cost from the trajectory file (NaN if null)
+  double robot_volume_lost_m3 = 0.0;     ///< Σ over robot tets of max(0, V_rest − V)
+  double robot_volume_lost_ratio = 0.0;  ///< … / robot rest volume
+  double env_volume_lost_m3 = 0.0;       ///< same over every soft environment body
+  double env_volume_lost_ratio = 0.0;    ///< … / soft environment rest volume
+  std::size_t robot_inverted_tets = 0;   ///< tets with non-positive volume
   std::size_t env_inverted_tets = 0;
-  double penetration_m = 0.0;          ///< deepest soft node inside a rigid shape or the other soft body
+  double penetration_m = 0.0;  ///< deepest soft node inside a rigid shape or the other soft body
 };
 
 /// @brief State after the path, once the robot has been held at the goal for the settle time.
 struct ResidualMeasure {
-  double settle_time = 0.0;            ///< simulated seconds of settling actually run
-  bool settled = false;                ///< every node came below settle_speed
+  double settle_time = 0.0;  ///< simulated seconds of settling actually run
+  bool settled = false;      ///< every node came below settle_speed
   double robot_volume_lost_m3 = 0.0;
   double robot_volume_lost_ratio = 0.0;
   double env_volume_lost_m3 = 0.0;
   double env_volume_lost_ratio = 0.0;
   std::size_t robot_inverted_tets = 0;
   std::size_t env_inverted_tets = 0;
-  double robot_max_displacement_m = 0.0; ///< largest node offset from its rest place in the robot frame
-  double env_max_displacement_m = 0.0;   ///< largest soft environment node offset from rest
+  double robot_max_displacement_m = 0.0;  ///< largest node offset from its rest place in the robot frame
+  double env_max_displacement_m = 0.0;    ///< largest soft environment node offset from rest
 };
 
 /// @brief Totals over the replay.
 struct ReplayTotals {
-  double sim_cost = 0.0;               ///< trapezoid ∫ (robot + env volume lost) ds, ds = |Δp| + r·Δθ (m³·m; Table I "Sim. cost")
-  double robot_sim_cost = 0.0;         ///< same integral, robot only
-  double env_sim_cost = 0.0;           ///< same integral, environment only
-  double volume_lost_sum_m3 = 0.0;     ///< Σ over waypoints of (robot + env) volume lost
+  double sim_cost = 0.0;  ///< trapezoid ∫ (robot + env volume lost) ds, ds = |Δp| + r·Δθ (m³·m; Table I "Sim. cost")
+  double robot_sim_cost = 0.0;      ///< same integral, robot only
+  double env_sim_cost = 0.0;        ///< same integral, environment only
+  double volume_lost_sum_m3 = 0.0;  ///< Σ over waypoints of (robot + env) volume lost
   double max_robot_volume_lost_m3 = 0.0;
   double max_env_volume_lost_m3 = 0.0;
   double max_penetration_m = 0.0;
-  std::size_t max_inverted_tets = 0;   ///< robot + env, worst waypoint
-  std::size_t steps = 0;               ///< Bullet steps (tow + settle)
-  double sim_time = 0.0;               ///< simulated seconds (tow + settle)
-  double wall_time = 0.0;              ///< seconds of computation
-  double real_time_factor = 0.0;       ///< sim_time / wall_time
+  std::size_t max_inverted_tets = 0;  ///< robot + env, worst waypoint
+  std::size_t steps = 0;              ///< Bullet steps (tow + settle)
+  double sim_time = 0.0;              ///< simulated seconds (tow + settle)
+  double wall_time = 0.0;             ///< seconds of computation
+  double real_time_factor = 0.0;      ///< sim_time / wall_time
 };
 
 enum class ReplayStatus { Ok, Diverged, Cancelled };
@@ -115,17 +115,17 @@ const char* to_string(ReplayStatus s);
 /// @brief Everything a replay reports (docs/formats.md, "Validation result").
 struct ReplayResult {
   ReplayStatus status = ReplayStatus::Ok;
-  std::string message;                 ///< why it diverged / was cancelled; empty when ok
-  long long diverged_step = -1;        ///< Bullet step index where divergence was detected, −1 if none
+  std::string message;                     ///< why it diverged / was cancelled; empty when ok
+  long long diverged_step = -1;            ///< Bullet step index where divergence was detected, −1 if none
   std::vector<WaypointMeasure> waypoints;  ///< one per waypoint reached
-  ResidualMeasure residual;            ///< valid when status is ok
+  ResidualMeasure residual;                ///< valid when status is ok
   ReplayTotals totals;
-  ReplayConfig config;                 ///< settings used
+  ReplayConfig config;  ///< settings used
   std::string scenario_name;
   std::string scenario_sha256;
   std::string variant;
-  std::string planner;                 ///< from the trajectory file
-  bool robot_hard = false;             ///< robot replayed as a kinematic rigid body
+  std::string planner;      ///< from the trajectory file
+  bool robot_hard = false;  ///< robot replayed as a kinematic rigid body
   std::size_t robot_tets = 0;
   std::size_t robot_nodes = 0;
   std::size_t robot_anchored_nodes = 0;
@@ -136,18 +136,18 @@ struct ReplayResult {
   std::size_t env_nodes = 0;
   std::size_t env_pinned_nodes = 0;
   double env_rest_volume_m3 = 0.0;
-  double density = 0.0;                ///< kg/m³ used (after automatic mass scaling)
-  int bullet_version = 0;              ///< BT_BULLET_VERSION, e.g. 324
+  double density = 0.0;    ///< kg/m³ used (after automatic mass scaling)
+  int bullet_version = 0;  ///< BT_BULLET_VERSION, e.g. 324
 };
 
 /// @brief What the replay reports while it runs (about once per frame).
 struct ReplayProgress {
   std::size_t step = 0;
-  std::size_t total_steps = 0;         ///< tow steps + settle steps (settling may end earlier)
+  std::size_t total_steps = 0;  ///< tow steps + settle steps (settling may end earlier)
   double sim_time = 0.0;
-  std::size_t waypoint = 0;            ///< waypoints reached so far
+  std::size_t waypoint = 0;  ///< waypoints reached so far
   std::size_t waypoints = 0;
-  const char* phase = "tow";           ///< "tow" | "settle"
+  const char* phase = "tow";  ///< "tow" | "settle"
 };
 /// @brief Return false to cancel the replay (status cancelled).
 using ProgressCallback = std::function<bool(const ReplayProgress&)>;

@@ -12,28 +12,28 @@ namespace pliant::sim_validator {
 
 /// @brief One Validate call.
 struct ValidateRequest {
-  std::string scenario_path;     ///< as the server sees it: relative to its --asset-root, or absolute inside it
-  std::string trajectory_path;   ///< a trajectory file inside the asset root, or …
-  std::string trajectory_json;   ///< … the trajectory JSON itself (exactly one of the two)
-  std::string variant;           ///< scenario variant the trajectory was planned with
+  std::string scenario_path;    ///< as the server sees it: relative to its --asset-root, or absolute inside it
+  std::string trajectory_path;  ///< a trajectory file inside the asset root, or …
+  std::string trajectory_json;  ///< … the trajectory JSON itself (exactly one of the two)
+  std::string variant;          ///< scenario variant the trajectory was planned with
   std::map<std::string, std::string> settings;  ///< simulation setting overrides
-  double timeout_s = 0.0;        ///< server-side limit (0 = server default)
+  double timeout_s = 0.0;                       ///< server-side limit (0 = server default)
 };
 
 /// @brief A progress message of a running Validate call.
 struct ValidateProgress {
   std::uint64_t step = 0, total_steps = 0, waypoint = 0, waypoints = 0;
   double sim_time = 0.0;
-  std::string phase;             ///< "queued" | "tow" | "settle"
+  std::string phase;  ///< "queued" | "tow" | "settle"
 };
 
 /// @brief Outcome of a call: the gRPC status, then (when it is OK) the replay's result.
 struct ValidateResult {
-  int code = 0;                  ///< gRPC status code (0 = OK)
-  std::string code_name;         ///< "OK", "INVALID_ARGUMENT", "DEADLINE_EXCEEDED", …
-  std::string error;             ///< gRPC error message, empty when OK
+  int code = 0;           ///< gRPC status code (0 = OK)
+  std::string code_name;  ///< "OK", "INVALID_ARGUMENT", "DEADLINE_EXCEEDED", …
+  std::string error;      ///< gRPC error message, empty when OK
   std::size_t progress_messages = 0;
-  std::string status;            ///< replay status: "ok" | "diverged" | "cancelled"
+  std::string status;  ///< replay status: "ok" | "diverged" | "cancelled"
   std::string message;
   std::int64_t diverged_step = -1;
   double sim_cost = 0.0;
@@ -42,7 +42,7 @@ struct ValidateResult {
   std::uint64_t waypoints = 0;
   double sim_time = 0.0;
   double wall_time = 0.0;
-  std::string result_json;       ///< the full validation result (docs/formats.md)
+  std::string result_json;  ///< the full validation result (docs/formats.md)
   bool ok() const { return code == 0; }
 };
 
@@ -50,7 +50,7 @@ struct ValidateResult {
 struct HealthInfo {
   int code = 0;
   std::string error;
-  std::string status;            ///< "SERVING" | "DRAINING"
+  std::string status;  ///< "SERVING" | "DRAINING"
   unsigned active = 0, queued = 0, workers = 0;
   std::uint64_t served = 0;
 };
@@ -75,7 +75,7 @@ using ValidateProgressCallback = std::function<bool(const ValidateProgress&)>;
 /// @brief Connection to one pliant-validator (insecure channel, e.g. "127.0.0.1:50051"). Thread-safe:
 /// one Client may run several calls at once.
 class Client {
-public:
+ public:
   explicit Client(const std::string& target);
   ~Client();
   Client(const Client&) = delete;
@@ -89,7 +89,7 @@ public:
   /// @brief Wait until the channel is connected (false on timeout).
   bool wait_connected(double timeout_s);
 
-private:
+ private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
