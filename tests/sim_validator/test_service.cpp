@@ -118,6 +118,21 @@ class Service : public ::testing::Test {
       ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
     }
     fs::create_symlink("/etc/hostname", root_ / "sub" / "escape.yaml");
+    // scenarios whose mesh lies outside the root: absolute, via '..', and via a symlink
+    const fs::path outside = root_.parent_path() / ("pliant_outside_" + std::to_string(getpid()) + ".stl");
+    fs::copy_file(fs::path(PLIANT_SOURCE_ROOT) / "assets/meshes/backing.stl", outside,
+                  fs::copy_options::overwrite_existing);
+    fs::create_symlink(outside, root_ / "sub" / "link.stl");
+    const auto mesh_scenario = [&](const char* name, const std::string& mesh) {
+      std::ofstream(root_ / name) << "grid: {size: [0.12, 0.16, 0.12], resolution: 0.01}\n"
+                                     "environment:\n  - {shape: mesh, mesh: " << mesh
+                                  << ", pose: {position: [0.06, 0.15, 0.06]}, material: rigid}\n"
+                                     "robot: {shape: box, size: [0.04, 0.04, 0.04], material: rigid}\n"
+                                     "start: {position: [0.06, 0.04, 0.06]}\ngoal: {position: [0.06, 0.08, 0.06]}\n";
+    };
+    mesh_scenario("mesh_abs.yaml", outside.string());
+    mesh_scenario("mesh_dotdot.yaml", "../" + outside.filename().string());
+    mesh_scenario("mesh_link.yaml", "sub/link.stl");
     server_ = new Server(root_, {"--max-request-mb", "1"});
     client_ = new Client(server_->address());
     ASSERT_TRUE(client_->wait_connected(10.0));
@@ -125,6 +140,7 @@ class Service : public ::testing::Test {
   static void TearDownTestSuite() {
     delete client_;
     delete server_;
+    fs::remove(root_.parent_path() / ("pliant_outside_" + std::to_string(getpid()) + ".stl"));
     fs::remove_all(root_);
   }
   void TearDown() override {
@@ -271,6 +287,10 @@ TEST_F(Service, PathsStayInsideTheAssetRoot) {
   expect_invalid("sub", "", "not a regular file");
   expect_invalid("free_space.yaml", "../free_space_planned.json", "contains '..'");
   expect_invalid("free_space.yaml", "/etc/hostname", "outside the asset root");
+  // meshes referenced by a scenario are confined too
+  expect_invalid("mesh_abs.yaml", "", "outside the asset root");
+  expect_invalid("mesh_dotdot.yaml", "", "outside the asset root");
+  expect_invalid("mesh_link.yaml", "", "outside the asset root");
   // absolute paths inside the root are fine
   ValidateRequest ok;
   ok.scenario_path = (root_ / "free_space.yaml").string();
