@@ -13,6 +13,17 @@ function(pliant_gtest name dir)
   target_compile_definitions(${name} PRIVATE PLIANT_TEST_DATA="${PLIANT_TEST_DATA}" PLIANT_SOURCE_ROOT="${PLIANT_SOURCE_ROOT}")
 endfunction()
 
+# pliant_expect_error(TEST PROGRAM WORKDIR REGEX ARGS ... [KEEP FILE]) — run the program target with
+# ARGS and require a non-zero exit and exactly one stderr line matching REGEX (cli/expect_error.cmake);
+# KEEP names a file the failing run must leave untouched.
+function(pliant_expect_error test program workdir regex)
+  cmake_parse_arguments(A "" "KEEP" "ARGS" ${ARGN})
+  string(REPLACE ";" "|" joined "${A_ARGS}")
+  add_test(NAME ${test}
+    COMMAND ${CMAKE_COMMAND} -DPLIANT=$<TARGET_FILE:${program}> "-DARGS=${joined}" "-DREGEX=${regex}"
+            -DKEEP=${A_KEEP} -DWORKDIR=${workdir} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_error.cmake)
+endfunction()
+
 pliant_gtest(pliant_core_tests core pliant::core fcl nlohmann_json::nlohmann_json yaml-cpp)
 gtest_discover_tests(pliant_core_tests DISCOVERY_TIMEOUT 60)
 

@@ -3,11 +3,7 @@ set(_bad ${PLIANT_TEST_DATA}/scenarios)
 set(_work ${CMAKE_CURRENT_BINARY_DIR}/cli_work)
 file(MAKE_DIRECTORY ${_work})
 function(pliant_cli_error name regex)
-  cmake_parse_arguments(A "" "KEEP" "ARGS" ${ARGN})
-  string(REPLACE ";" "|" joined "${A_ARGS}")
-  add_test(NAME cli.${name}
-    COMMAND ${CMAKE_COMMAND} -DPLIANT=$<TARGET_FILE:pliant> "-DARGS=${joined}" "-DREGEX=${regex}"
-            -DKEEP=${A_KEEP} -DWORKDIR=${_work} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_error.cmake)
+  pliant_expect_error(cli.${name} pliant ${_work} "${regex}" ${ARGN})
 endfunction()
 
 pliant_cli_error(missing_file "nope\\.yaml: file not found" ARGS inspect ${_bad}/nope.yaml)

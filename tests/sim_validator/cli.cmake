@@ -4,11 +4,7 @@ set(_sim_data ${CMAKE_CURRENT_SOURCE_DIR}/sim_validator/data)
 set(_sim_work ${CMAKE_CURRENT_BINARY_DIR}/sim_cli_work)
 file(MAKE_DIRECTORY ${_sim_work})
 function(pliant_validator_error name regex)
-  cmake_parse_arguments(A "" "KEEP" "ARGS" ${ARGN})
-  string(REPLACE ";" "|" joined "${A_ARGS}")
-  add_test(NAME validator_cli.${name}
-    COMMAND ${CMAKE_COMMAND} -DPLIANT=$<TARGET_FILE:pliant-validator> "-DARGS=${joined}" "-DREGEX=${regex}"
-            -DKEEP=${A_KEEP} -DWORKDIR=${_sim_work} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_error.cmake)
+  pliant_expect_error(validator_cli.${name} pliant-validator ${_sim_work} "${regex}" ${ARGN})
 endfunction()
 
 pliant_validator_error(missing_scenario "nope\\.yaml: file not found" ARGS replay ${_sim_data}/nope.yaml ${_sim_data}/nope.json)
