@@ -249,6 +249,7 @@ std::unique_ptr<World> build_world(const ScenarioConfig& config) {
 }
 
 const SignedDistanceField& World::sdf() const {
+  std::lock_guard<std::mutex> lock(sdf_mutex);
   if (!sdf_cache) {
     auto t0 = Clock::now();
     SdfConfig cfg;

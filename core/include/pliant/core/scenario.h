@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
@@ -168,12 +169,13 @@ struct World {
   std::vector<ObjectStats> objects;
   mutable BuildTimes times;     // sdf is filled when sdf() first builds it
   std::string scenario_sha256;  ///< hash of the YAML bytes and every mesh file
-  /// @brief Combined SDF of all environment objects (built on first use).
+  /// @brief Combined SDF of all environment objects (built on first use; thread-safe).
   const SignedDistanceField& sdf() const;
   /// @brief SDF of one environment object over the whole grid.
   SignedDistanceField object_sdf(std::size_t index) const;
 
   mutable std::shared_ptr<SignedDistanceField> sdf_cache;
+  mutable std::mutex sdf_mutex;  ///< guards the first build of sdf_cache
 };
 
 /// @brief Bytes build_world would allocate for this grid and robot (checked against max_memory_mb).
