@@ -969,6 +969,14 @@ std::vector<std::string> setting_names() {
   return n;
 }
 
+std::vector<std::pair<std::string, std::string>> setting_values(const ReplayConfig& c) {
+  std::vector<std::pair<std::string, std::string>> out = {{"world", to_string(c.world)},
+                                                          {"implicit", c.implicit ? "true" : "false"}};
+  for (const auto& s : setting_table())
+    out.emplace_back(s.name, s.d ? std::to_string(c.*(s.d)) : s.i ? std::to_string(c.*(s.i)) : std::to_string(c.*(s.z)));
+  return out;
+}
+
 void apply_setting(ReplayConfig& c, const std::string& key, const std::string& value) {
   if (key == "world") {
     c.world = world_kind_from_string(value);

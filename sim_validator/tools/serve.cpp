@@ -146,9 +146,7 @@ class Service final : public pb::Validator::Service {
     rep->set_workers(opt_.workers);
     rep->set_max_request_bytes(max_bytes());
     rep->set_max_request_seconds(opt_.max_request_seconds);
-    const auto j = nlohmann::json::parse(defaults_json());
-    for (const auto& [k, v] : j.items())
-      (*rep->mutable_default_settings())[k] = v.is_string() ? v.get<std::string>() : v.dump();
+    for (const auto& [name, value] : setting_values(ReplayConfig())) (*rep->mutable_default_settings())[name] = value;
     for (const auto& n : setting_names()) rep->add_settings(n);
     rep->set_default_world("fem");
     return grpc::Status::OK;
@@ -164,31 +162,6 @@ class Service final : public pb::Validator::Service {
 
  private:
   std::uint64_t max_bytes() const { return std::uint64_t(opt_.max_request_mb * 1024.0 * 1024.0); }
-
-  static std::string defaults_json() {
-    const ReplayConfig c;
-    nlohmann::json j;
-    j["world"] = to_string(c.world);
-    j["time_step"] = std::to_string(c.time_step);
-    j["substeps"] = std::to_string(c.substeps);
-    j["speed"] = std::to_string(c.speed);
-    j["young_modulus"] = std::to_string(c.young_modulus);
-    j["poisson_ratio"] = std::to_string(c.poisson_ratio);
-    j["angular_speed"] = std::to_string(c.angular_speed);
-    j["density"] = std::to_string(c.density);
-    j["damping"] = std::to_string(c.damping);
-    j["friction"] = std::to_string(c.friction);
-    j["margin"] = std::to_string(c.margin);
-    j["gravity"] = std::to_string(c.gravity);
-    j["implicit"] = c.implicit ? "true" : "false";
-    j["settle_time"] = std::to_string(c.settle_time);
-    j["settle_speed"] = std::to_string(c.settle_speed);
-    j["divergence_speed"] = std::to_string(c.divergence_speed);
-    j["divergence_distance"] = std::to_string(c.divergence_distance);
-    j["max_sim_time"] = std::to_string(c.max_sim_time);
-    j["max_tets"] = std::to_string(c.max_tets);
-    return j.dump();
-  }
 
   grpc::Status validate(grpc::ServerContext* ctx, const pb::ValidateRequest* req,
                         grpc::ServerWriter<pb::ValidateReply>* writer) {

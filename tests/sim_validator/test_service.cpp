@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "pliant/sim_validator/client.h"
+#include "pliant/sim_validator/replay.h"
 
 extern char** environ;
 
@@ -215,6 +216,8 @@ TEST_F(Service, HealthAndServerInfo) {
   EXPECT_EQ(s.max_request_bytes, 1024u * 1024u);
   EXPECT_EQ(s.default_world, "fem");
   EXPECT_EQ(s.default_settings.at("substeps"), "4");
+  EXPECT_EQ(s.default_settings.at("solver_iterations"), "15");  // every setting is reported
+  EXPECT_EQ(s.default_settings.size(), pliant::sim_validator::setting_names().size());
 }
 
 TEST_F(Service, MalformedRequestsAreInvalidArgument) {

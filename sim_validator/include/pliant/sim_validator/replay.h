@@ -63,6 +63,8 @@ void validate_config(const ReplayConfig& config);
 void apply_setting(ReplayConfig& config, const std::string& key, const std::string& value);
 /// @brief Names accepted by apply_setting, in declaration order.
 std::vector<std::string> setting_names();
+/// @brief Every setting of `config` as (name, text), in the order of setting_names().
+std::vector<std::pair<std::string, std::string>> setting_values(const ReplayConfig& config);
 
 /// @brief Measures taken when the tow reaches a waypoint.
 struct WaypointMeasure {
