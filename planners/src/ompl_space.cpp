@@ -39,6 +39,10 @@ double sweep_distance(const CostSpace& cs, const ob::State* a, const ob::State* 
   return (pa.position - pb.position).norm() + cs.robot_radius * pa.orientation.angularDistance(pb.orientation);
 }
 
+int motion_steps(const CostSpace& cs, const ob::State* a, const ob::State* b) {
+  return std::max(1, int(std::ceil(sweep_distance(cs, a, b) / cs.motion_step)));
+}
+
 namespace {
 
 class CostValidityChecker : public ob::StateValidityChecker {
@@ -71,7 +75,7 @@ class VoxelMotionValidator : public ob::MotionValidator {
       last.second = 0.0;
       return false;
     }
-    const int n = std::max(1, int(std::ceil(sweep_distance(*cs_, s1, s2) / cs_->motion_step)));
+    const int n = motion_steps(*cs_, s1, s2);
     ob::State* tmp = si_->allocState();
     bool ok = true;
     double last_t = 0.0;
@@ -152,21 +156,6 @@ std::shared_ptr<CostSpace> make_cost_space(const World& world, unsigned long lon
   cs->si->setMotionValidator(std::make_shared<VoxelMotionValidator>(cs->si, cs.get()));
   cs->si->setup();
   return cs;
-}
-
-double motion_cost_integral(const CostSpace& cs, const ob::State* a, const ob::State* b) {
-  const double total = sweep_distance(cs, a, b);
-  const int n = std::max(1, int(std::ceil(total / cs.motion_step)));
-  ob::State* tmp = cs.si->allocState();
-  double prev = state_cost(cs, a), sum = 0.0;
-  for (int i = 1; i <= n && std::isfinite(prev); ++i) {
-    cs.si->getStateSpace()->interpolate(a, b, double(i) / n, tmp);
-    const double c = state_cost(cs, tmp);
-    sum += 0.5 * (prev + c) * total / n;
-    prev = c;
-  }
-  cs.si->freeState(tmp);
-  return std::isfinite(prev) ? sum : std::numeric_limits<double>::quiet_NaN();
 }
 
 CostObjective::CostObjective(const ob::SpaceInformationPtr& si, std::shared_ptr<const CostSpace> cs,

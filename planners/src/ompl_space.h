@@ -35,13 +35,11 @@ Eigen::Isometry3d to_isometry(const ob::State* s);
 double state_cost(const CostSpace& cs, const ob::State* s);
 /// Displacement bound of robot points between two states: |Δp| + r·Δθ.
 double sweep_distance(const CostSpace& cs, const ob::State* a, const ob::State* b);
+/// Number of equal steps that keep every robot point within motion_step between checked states (≥ 1).
+int motion_steps(const CostSpace& cs, const ob::State* a, const ob::State* b);
 
 /// Build the space for `world`. Samplers allocated from it are seeded from `seed` in allocation order.
 std::shared_ptr<CostSpace> make_cost_space(const core::World& world, unsigned long long seed, double motion_step);
-
-/// Cost of a motion sampled at voxel resolution: trapezoid ∫ c ds with ds = sweep distance.
-/// Returns NaN if any sample is infeasible.
-double motion_cost_integral(const CostSpace& cs, const ob::State* a, const ob::State* b);
 
 /// Eq. 1 state cost as an OMPL objective (for OMPL's TRRT); motion cost = mechanical work
 /// max(0, c2 − c1) + path_length_weight·distance, as OMPL's MechanicalWorkOptimizationObjective.

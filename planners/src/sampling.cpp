@@ -89,7 +89,7 @@ std::vector<Waypoint> densify(const CostSpace& cs, const std::vector<const ob::S
   std::vector<Waypoint> out;
   ob::State* tmp = cs.si->allocState();
   for (std::size_t i = 0; i + 1 < states.size(); ++i) {
-    const int n = std::max(1, int(std::ceil(sweep_distance(cs, states[i], states[i + 1]) / cs.motion_step)));
+    const int n = motion_steps(cs, states[i], states[i + 1]);
     for (int k = (i == 0 ? 0 : 1); k <= n; ++k) {
       cs.si->getStateSpace()->interpolate(states[i], states[i + 1], double(k) / n, tmp);
       out.push_back({to_pose(tmp), state_cost(cs, tmp)});
@@ -99,18 +99,6 @@ std::vector<Waypoint> densify(const CostSpace& cs, const std::vector<const ob::S
   cs.si->freeState(tmp);
   return out;
 }
-
-namespace {
-double integral(const std::vector<Waypoint>& w, std::size_t a, std::size_t b, double r) {
-  double s = 0;
-  for (std::size_t i = a + 1; i <= b; ++i) {
-    const double ds = (w[i].pose.position - w[i - 1].pose.position).norm() +
-                      r * w[i].pose.orientation.angularDistance(w[i - 1].pose.orientation);
-    s += 0.5 * (w[i].cost + w[i - 1].cost) * ds;
-  }
-  return s;
-}
-}  // namespace
 
 std::vector<Waypoint> shortcut(const CostSpace& cs, std::vector<Waypoint> w, long long attempts,
                                unsigned long long seed) {
@@ -127,9 +115,8 @@ std::vector<Waypoint> shortcut(const CostSpace& cs, std::vector<Waypoint> w, lon
     if (!cs.si->checkMotion(sa, sb)) continue;
     const std::vector<Waypoint> repl = densify(cs, {sa, sb});
     const std::vector<Waypoint> old(w.begin() + long(a), w.begin() + long(b) + 1);
-    if (integral(repl, 0, repl.size() - 1, cs.robot_radius) > integral(old, 0, old.size() - 1, cs.robot_radius))
-      continue;
-    if (compute_totals(repl, cs.robot_radius).length_m >= compute_totals(old, cs.robot_radius).length_m) continue;
+    const PathTotals shorter = compute_totals(repl, cs.robot_radius), before = compute_totals(old, cs.robot_radius);
+    if (shorter.cost_integral > before.cost_integral || shorter.length_m >= before.length_m) continue;
     std::vector<Waypoint> next(w.begin(), w.begin() + long(a));
     next.insert(next.end(), repl.begin(), repl.end());
     next.insert(next.end(), w.begin() + long(b) + 1, w.end());

@@ -99,13 +99,13 @@ bool TRRT::transition_test(double c_parent, double c_child, double distance) {
   return false;
 }
 
-TRRT::EdgeProfile TRRT::profile(const ob::State* a, const ob::State* b, double cost_a) const {
+TRRT::EdgeProfile TRRT::profile(const ob::State* a, const ob::State* b) const {
   EdgeProfile e;
   e.end_cost = state_cost(*cs_, b);
   if (!core::cost_feasible(e.end_cost)) return e;
   e.peak = e.end_cost;
   e.t_peak = 1.0;
-  const int n = std::max(1, int(std::ceil(sweep_distance(*cs_, a, b) / cs_->motion_step)));
+  const int n = motion_steps(*cs_, a, b);
   ob::State* tmp = si_->allocState();
   bool ok = true;
   for (int i = 1; i < n; ++i) {
@@ -123,7 +123,6 @@ TRRT::EdgeProfile TRRT::profile(const ob::State* a, const ob::State* b, double c
   }
   si_->freeState(tmp);
   e.valid = ok;
-  (void)cost_a;
   return e;
 }
 
@@ -219,19 +218,19 @@ ob::PlannerStatus TRRT::solve(const ob::PlannerTerminationCondition& ptc) {
       si_->getStateSpace()->interpolate(near->state, rand, range_ / d_rand, cand);
     else
       si_->copyState(cand, rand);
-    EdgeProfile edge = profile(near->state, cand, near->cost);
+    EdgeProfile edge = profile(near->state, cand);
     if (!edge.valid) continue;
     double c_new = edge.end_cost;
     bool accepted = edge_transition(near->cost, edge, si_->distance(near->state, cand));
     if (!accepted && gradient_ && descend(cand, &c_new)) {
-      edge = profile(near->state, cand, near->cost);
+      edge = profile(near->state, cand);
       accepted = edge.valid && edge_transition(near->cost, edge, si_->distance(near->state, cand));
     }
     if (!accepted) continue;
     Motion* added = add_motion(cand, near, c_new);
     // try to connect the new node to the goal
     if (si_->distance(added->state, goal->getState()) <= goal_tol) {
-      const EdgeProfile to_goal = profile(added->state, goal->getState(), added->cost);
+      const EdgeProfile to_goal = profile(added->state, goal->getState());
       if (to_goal.valid && edge_transition(added->cost, to_goal, si_->distance(added->state, goal->getState()))) {
         solution = add_motion(goal->getState(), added, c_goal);
         break;

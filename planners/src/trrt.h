@@ -77,7 +77,7 @@ class TRRT : public ob::Planner {
     double peak = 0.0;
     double t_peak = 1.0;
   };
-  EdgeProfile profile(const ob::State* a, const ob::State* b, double cost_a) const;
+  EdgeProfile profile(const ob::State* a, const ob::State* b) const;
   /// Transition test of an edge: the climb to its highest cost over the distance to that point.
   bool edge_transition(double cost_a, const EdgeProfile& e, double distance);
   Motion* add_motion(const ob::State* s, Motion* parent, double cost);
