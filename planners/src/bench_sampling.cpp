@@ -35,25 +35,10 @@ std::vector<SamplingBenchRun> run_sampling_bench(const SamplingBenchRequest& req
   ompl::tools::Benchmark bench(ss, req.experiment);
   std::map<std::string, std::string> label_of;  // OMPL planner name -> label
   for (const auto& c : req.configs) {
-    // validate the parameters through the pliant planner (typed, ranged) and copy them out
+    // the pliant planner validates the parameters (typed, ranged) and holds them
     auto probe = make_sampling_planner(c.planner);
     for (const auto& [k, v] : c.params) probe->params().set(k, v);
-    detail::SamplingParams p;
-    const auto get = [&](const char* k, double def) {
-      return probe->params().has(k) ? std::stod(probe->params().get(k)) : def;
-    };
-    p.range = get("range", p.range);
-    p.goal_bias = get("goal_bias", p.goal_bias);
-    p.init_temperature = get("init_temperature", p.init_temperature);
-    p.temp_change_factor = get("temp_change_factor", p.temp_change_factor);
-    p.frontier_threshold = get("frontier_threshold", p.frontier_threshold);
-    p.frontier_node_ratio = get("frontier_node_ratio", p.frontier_node_ratio);
-    p.cost_threshold = get("cost_threshold", p.cost_threshold);
-    p.k_constant = get("k_constant", p.k_constant);
-    p.gradient_step = get("gradient_step", p.gradient_step);
-    p.max_states_failed = (long long)get("max_states_failed", double(p.max_states_failed));
-    p.gradient_max_steps = (long long)get("gradient_max_steps", double(p.gradient_max_steps));
-    p.peak_edge_test = probe->params().has("peak_edge_test") && probe->params().get("peak_edge_test") == "true";
+    const detail::SamplingParams& p = detail::sampling_params(*probe);
     ob::PlannerPtr planner = detail::build_planner(c.planner, cs, p);
     std::string name = c.label;
     for (char& ch : name)

@@ -186,6 +186,8 @@ class SamplingPlanner : public Planner {
     }
   }
 
+  const detail::SamplingParams& params_struct() const { return p_; }
+
   PlanResult solve(const PlanRequest& req) override {
     const auto t0 = std::chrono::steady_clock::now();
     ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
@@ -245,6 +247,12 @@ class SamplingPlanner : public Planner {
 };
 
 }  // namespace
+
+const detail::SamplingParams& detail::sampling_params(const Planner& planner) {
+  const auto* p = dynamic_cast<const SamplingPlanner*>(&planner);
+  if (!p) throw Error(format_error("planner", planner.name(), "not a sampling planner"));
+  return p->params_struct();
+}
 
 std::unique_ptr<Planner> make_sampling_planner(const std::string& name) {
   if (name != "trrt" && name != "gradient_trrt" && name != "ompl_trrt")

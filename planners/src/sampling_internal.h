@@ -22,6 +22,10 @@ struct SamplingParams {
   bool peak_edge_test = false;
 };
 
+/// The parameters of a planner made by make_sampling_planner (after its ParamSet was applied).
+/// @throws core::Error for any other planner.
+const SamplingParams& sampling_params(const core::Planner& planner);
+
 /// Create the OMPL planner of `kind` on `cs` with `params` (not yet seeded).
 ob::PlannerPtr build_planner(const std::string& kind, const std::shared_ptr<CostSpace>& cs,
                              const SamplingParams& params);
