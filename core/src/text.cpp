@@ -1,6 +1,8 @@
 // text.cpp — strict number parsing shared by the parameter sets and the CLI.
 #include "pliant/core/text.h"
 
+#include "pliant/core/error.h"
+
 #include <cstdio>
 #include <exception>
 #include <new>
@@ -27,6 +29,16 @@ bool parse_int(const std::string& text, long long& out) {
     return false;
   }
   return used == text.size();
+}
+
+std::map<std::string, std::string> parse_key_values(const std::vector<std::string>& items, const std::string& option) {
+  std::map<std::string, std::string> out;
+  for (const auto& kv : items) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0) throw Error(format_error(option, kv, "expected key=value"));
+    out[kv.substr(0, eq)] = kv.substr(eq + 1);
+  }
+  return out;
 }
 
 std::string one_line(std::string text) {

@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "pliant/core/error.h"
+#include "pliant/core/text.h"
 #include "pliant/core/scenario.h"
 #include "pliant/core/trajectory.h"
 #include "pliant/sim_validator/replay.h"
@@ -17,11 +18,7 @@ namespace pliant::sim_validator::tools {
 int run_replay(const ReplayOptions& o) {
   const core::ScenarioConfig sc = core::load_scenario(o.scenario, o.variant);
   ReplayConfig cfg = config_from_scenario(sc);
-  for (const std::string& kv : o.sets) {
-    const auto eq = kv.find('=');
-    if (eq == std::string::npos) throw core::Error(core::format_error("--set", kv, "expected key=value"));
-    apply_setting(cfg, kv.substr(0, eq), kv.substr(eq + 1));
-  }
+  for (const auto& [key, value] : core::parse_key_values(o.sets)) apply_setting(cfg, key, value);
   const core::TrajectoryFile traj = core::read_trajectory(o.trajectory);
   if (!o.output.empty()) {  // fail before a long simulation, not after it
     namespace fs = std::filesystem;

@@ -9,6 +9,7 @@
 
 #include "commands.h"
 #include "pliant/core/error.h"
+#include "pliant/core/text.h"
 #include "pliant/core/scenario.h"
 #include "pliant/core/trajectory.h"
 #include "pliant/planners/astar.h"
@@ -108,7 +109,7 @@ int run_bench_sampling(const SamplingBenchOptions& o) {
   if (o.runs < 1) throw Error(format_error("--runs", std::to_string(o.runs), "must be at least 1"));
   if (!(o.time_limit > 0) || !std::isfinite(o.time_limit))
     throw Error(format_error("--time-limit", std::to_string(o.time_limit), "must be a positive number of seconds"));
-  const auto sets = parse_sets(o.sets);
+  const auto sets = core::parse_key_values(o.sets);
   const ScenarioConfig cfg = load_scenario(o.scenario, o.variant);
   auto world = build_world(cfg);
   check_endpoints(*world);

@@ -183,13 +183,7 @@ int run_inspect(const InspectOptions& o) {
 
 int run_plan(const PlanOptions& o) {
   planners::register_builtin_planners();
-  // parse --set before building the world so a typo fails fast
-  std::map<std::string, std::string> sets;
-  for (const auto& kv : o.sets) {
-    const auto eq = kv.find('=');
-    if (eq == std::string::npos || eq == 0) throw Error(format_error("--set", kv, "expected key=value"));
-    sets[kv.substr(0, eq)] = kv.substr(eq + 1);
-  }
+  const auto sets = parse_key_values(o.sets);  // before building the world, so a typo fails fast
   ScenarioConfig cfg = load_scenario(o.scenario, o.variant);
   const std::string name = o.planner.empty() ? cfg.planner.name : o.planner;
   std::map<std::string, std::string> params;
@@ -261,20 +255,10 @@ int run_planners() {
   return 0;
 }
 
-std::map<std::string, std::string> parse_sets(const std::vector<std::string>& sets) {
-  std::map<std::string, std::string> out;
-  for (const auto& kv : sets) {
-    const auto eq = kv.find('=');
-    if (eq == std::string::npos || eq == 0) throw Error(format_error("--set", kv, "expected key=value"));
-    out[kv.substr(0, eq)] = kv.substr(eq + 1);
-  }
-  return out;
-}
-
 int run_sweep(const SweepOptions& o) {
   planners::register_builtin_planners();
   const std::vector<double> ps = planners::parse_p_range(o.p_range);
-  const auto sets = parse_sets(o.sets);
+  const auto sets = parse_key_values(o.sets);
   if (sets.count("p")) throw Error(format_error("--set", "p", "p is swept; use --p"));
   {  // validate the parameters before the build
     auto probe = create_planner("astar", sets);

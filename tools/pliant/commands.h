@@ -73,6 +73,5 @@ int run_sweep(const SweepOptions& o);
 int run_bench_astar(const BenchOptions& o);
 int run_validate(const ValidateOptions& o);
 int run_bench_sampling(const SamplingBenchOptions& o);
-std::map<std::string, std::string> parse_sets(const std::vector<std::string>& sets);
 
 }  // namespace pliant::tools

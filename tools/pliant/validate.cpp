@@ -37,7 +37,7 @@ int run_validate(const ValidateOptions& o) {
   req.trajectory_json = text.str();
   req.scenario_path = o.scenario.empty() ? traj.scenario_path : o.scenario;
   req.variant = o.variant;
-  for (const auto& [k, v] : parse_sets(o.sets)) req.settings[k] = v;
+  for (const auto& [k, v] : core::parse_key_values(o.sets)) req.settings[k] = v;
   req.timeout_s = o.timeout;
 
   sim_validator::Client client(server);

@@ -2,7 +2,9 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <string>
+#include <vector>
 
 namespace pliant::core {
 
@@ -12,6 +14,11 @@ bool parse_double(const std::string& text, double& out);
 
 /// @brief Parse the whole of `text` as a signed 64-bit integer.
 bool parse_int(const std::string& text, long long& out);
+
+/// @brief Parse "key=value" items of a command-line option (a later key wins).
+/// @throws Error "OPTION: ITEM: expected key=value" for an item without '=' or with an empty key.
+std::map<std::string, std::string> parse_key_values(const std::vector<std::string>& items,
+                                                    const std::string& option = "--set");
 
 /// @brief The text as one line: newlines become spaces, trailing spaces are dropped (assimp, YAML
 /// and gRPC messages may span lines; the CLI prints exactly one error line).
