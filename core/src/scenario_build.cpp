@@ -4,13 +4,13 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <sstream>
 
 #include "pliant/core/error.h"
 #include "pliant/core/mesh_io.h"
 #include "pliant/core/scenario.h"
+#include "pliant/core/text.h"
 #include "pliant/core/voxelize.h"
 
 namespace pliant::core {
@@ -47,14 +47,6 @@ bool sub_spec(const GridSpec& spec, const Eigen::AlignedBox3d& box, GridSpec& su
   sub.dims = hi - lo;
   offset = lo;
   return true;
-}
-
-std::string read_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot open file for reading");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 inline float max_nan(float a, float b) {
@@ -132,7 +124,7 @@ std::unique_ptr<World> build_world(const ScenarioConfig& config) {
   // 1. meshes and primitives
   auto t0 = Clock::now();
   std::error_code ec;
-  std::string hash_input = std::filesystem::is_regular_file(config.path, ec) ? read_bytes(config.path) : std::string();
+  std::string hash_input = std::filesystem::is_regular_file(config.path, ec) ? read_file(config.path) : std::string();
   for (const auto& obj : config.environment) {
     ShapeInstance inst;
     try {
@@ -142,11 +134,11 @@ std::unique_ptr<World> build_world(const ScenarioConfig& config) {
     }
     inst.pose = obj.pose.isometry();
     world->shapes.push_back(inst);
-    if (obj.shape.kind == "mesh") hash_input += "\n" + sha256_hex(read_bytes(obj.shape.mesh_resolved));
+    if (obj.shape.kind == "mesh") hash_input += "\n" + sha256_hex(read_file(obj.shape.mesh_resolved));
   }
-  if (config.robot.shape.kind == "mesh") hash_input += "\n" + sha256_hex(read_bytes(config.robot.shape.mesh_resolved));
+  if (config.robot.shape.kind == "mesh") hash_input += "\n" + sha256_hex(read_file(config.robot.shape.mesh_resolved));
   if (config.robot.has_core && config.robot.core_shape.kind == "mesh")
-    hash_input += "\n" + sha256_hex(read_bytes(config.robot.core_shape.mesh_resolved));
+    hash_input += "\n" + sha256_hex(read_file(config.robot.core_shape.mesh_resolved));
   world->scenario_sha256 = sha256_hex(hash_input);
   world->times.meshes = seconds_since(t0);
 

@@ -5,13 +5,13 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <set>
 #include <sstream>
 
 #include "pliant/core/error.h"
 #include "pliant/core/scenario.h"
+#include "pliant/core/text.h"
 
 namespace pliant::core {
 
@@ -435,12 +435,7 @@ ScenarioConfig load_scenario(const std::string& path, const std::string& variant
   std::error_code ec;
   if (!fs::exists(path, ec)) throw Error(path + ": file not found");
   if (fs::is_directory(path, ec)) throw Error(path + ": is a directory, expected a scenario .yaml file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot open file for reading");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw Error(path + ": read error");
-  return parse_scenario(ss.str(), path, variant);
+  return parse_scenario(read_file(path), path, variant);
 }
 
 }  // namespace pliant::core

@@ -5,6 +5,8 @@
 
 #include <cstdio>
 #include <exception>
+#include <fstream>
+#include <sstream>
 #include <new>
 
 namespace pliant::core {
@@ -29,6 +31,15 @@ bool parse_int(const std::string& text, long long& out) {
     return false;
   }
   return used == text.size();
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path + ": cannot open file for reading");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) throw Error(path + ": read error");
+  return ss.str();
 }
 
 std::map<std::string, std::string> parse_key_values(const std::vector<std::string>& items, const std::string& option) {

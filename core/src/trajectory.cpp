@@ -9,9 +9,9 @@
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "pliant/core/error.h"
+#include "pliant/core/text.h"
 
 namespace pliant::core {
 
@@ -179,11 +179,7 @@ void write_text_file_atomic(const std::string& path, const std::string& text) {
 TrajectoryFile read_trajectory(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw Error(path + ": file not found");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot open file for reading");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return trajectory_from_json(ss.str(), path);
+  return trajectory_from_json(read_file(path), path);
 }
 
 }  // namespace pliant::core

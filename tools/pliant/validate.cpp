@@ -3,8 +3,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "commands.h"
 #include "pliant/core/error.h"
@@ -20,7 +18,10 @@ using core::format_error;
 int run_validate(const ValidateOptions& o) {
   if (!(o.timeout >= 0.0) || !std::isfinite(o.timeout))
     throw Error(format_error("--timeout", std::to_string(o.timeout), "must be a finite number >= 0"));
-  const core::TrajectoryFile traj = core::read_trajectory(o.trajectory);  // checks the file locally first
+  std::error_code missing;
+  if (!std::filesystem::is_regular_file(o.trajectory, missing)) throw Error(o.trajectory + ": file not found");
+  const std::string trajectory_json = core::read_file(o.trajectory);
+  const core::TrajectoryFile traj = core::trajectory_from_json(trajectory_json, o.trajectory);  // checked locally first
   std::string server = o.server;
   if (server.empty()) {  // the scenario's validation.server, when the scenario is readable here
     std::error_code ec;
@@ -30,11 +31,8 @@ int run_validate(const ValidateOptions& o) {
       throw Error(format_error(
           "--server", "", "give the validator's HOST:PORT (or set validation.server in " + traj.scenario_path + ")"));
   }
-  std::ifstream in(o.trajectory, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
   sim_validator::ValidateRequest req;
-  req.trajectory_json = text.str();
+  req.trajectory_json = trajectory_json;
   req.scenario_path = o.scenario.empty() ? traj.scenario_path : o.scenario;
   req.variant = o.variant;
   for (const auto& [k, v] : core::parse_key_values(o.sets)) req.settings[k] = v;

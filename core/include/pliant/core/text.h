@@ -15,6 +15,9 @@ bool parse_double(const std::string& text, double& out);
 /// @brief Parse the whole of `text` as a signed 64-bit integer.
 bool parse_int(const std::string& text, long long& out);
 
+/// @brief The bytes of a file. @throws Error "PATH: cannot open file for reading" / "PATH: read error".
+std::string read_file(const std::string& path);
+
 /// @brief Parse "key=value" items of a command-line option (a later key wins).
 /// @throws Error "OPTION: ITEM: expected key=value" for an item without '=' or with an empty key.
 std::map<std::string, std::string> parse_key_values(const std::vector<std::string>& items,
