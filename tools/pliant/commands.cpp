@@ -103,9 +103,8 @@ int run_inspect(const InspectOptions& o) {
   double sdf_s = 0, sdf_min = 0, sdf_max = 0;
   const SignedDistanceField* sdf = nullptr;
   if (!o.no_sdf) {
-    const auto t0 = Clock::now();
     sdf = &w.sdf();
-    sdf_s = since(t0);
+    sdf_s = w.times.sdf;  // measured by World::sdf() when it builds the field
     for (float v : sdf->data()) {
       sdf_min = std::min(sdf_min, double(v));
       sdf_max = std::max(sdf_max, double(v));
