@@ -1,8 +1,10 @@
 // replay_json.cpp — the validation result JSON (format "pliant.validation", docs/formats.md).
 #include <cmath>
+#include <cstdlib>
 #include <nlohmann/json.hpp>
 
 #include "pliant/sim_validator/replay.h"
+#include "settings_table.h"
 
 namespace pliant::sim_validator {
 
@@ -21,26 +23,19 @@ std::string result_to_json(const ReplayResult& r) {
   j["scenario"] = {{"name", r.scenario_name}, {"sha256", r.scenario_sha256}, {"variant", r.variant}};
   j["planner"] = r.planner;
   j["bullet"] = {{"version", r.bullet_version}, {"double_precision", bullet_double_precision()}};
-  const ReplayConfig& c = r.config;
-  j["settings"] = {{"world", to_string(c.world)},
-                   {"time_step", c.time_step},
-                   {"substeps", c.substeps},
-                   {"speed", c.speed},
-                   {"angular_speed", c.angular_speed},
-                   {"young_modulus", c.young_modulus},
-                   {"poisson_ratio", c.poisson_ratio},
-                   {"density", c.density},
-                   {"damping", c.damping},
-                   {"friction", c.friction},
-                   {"margin", c.margin},
-                   {"gravity", c.gravity},
-                   {"implicit", c.implicit},
-                   {"settle_time", c.settle_time},
-                   {"settle_speed", c.settle_speed},
-                   {"divergence_speed", c.divergence_speed},
-                   {"divergence_distance", c.divergence_distance},
-                   {"max_sim_time", c.max_sim_time},
-                   {"max_tets", c.max_tets}};
+  json settings = json::object();
+  for (const detail::Field& f : detail::fields()) {
+    const std::string type = detail::type_of(f), text = detail::text_of(f, r.config);
+    if (type == "number")
+      settings[f.name] = std::strtod(text.c_str(), nullptr);
+    else if (type == "integer")
+      settings[f.name] = std::stoll(text);
+    else if (type == "bool")
+      settings[f.name] = text == "true";
+    else
+      settings[f.name] = text;
+  }
+  j["settings"] = settings;
   j["robot"] = {{"hard", r.robot_hard},
                 {"tets", r.robot_tets},
                 {"nodes", r.robot_nodes},
@@ -50,6 +45,8 @@ std::string result_to_json(const ReplayResult& r) {
   j["environment"] = {{"soft_bodies", r.env_soft_bodies},
                       {"rigid_bodies", r.env_rigid_bodies},
                       {"tets", r.env_tets},
+                      {"tets_total", r.env_tets_total},
+                      {"active_rest_volume_m3", r.env_active_rest_volume_m3},
                       {"nodes", r.env_nodes},
                       {"pinned_nodes", r.env_pinned_nodes},
                       {"rest_volume_m3", r.env_rest_volume_m3}};
@@ -63,6 +60,11 @@ std::string result_to_json(const ReplayResult& r) {
                    {"robot_volume_lost_ratio", m.robot_volume_lost_ratio},
                    {"env_volume_lost_m3", m.env_volume_lost_m3},
                    {"env_volume_lost_ratio", m.env_volume_lost_ratio},
+                   {"robot_volume_torn_m3", m.robot_volume_torn_m3},
+                   {"env_volume_torn_m3", m.env_volume_torn_m3},
+                   {"robot_torn_tets", m.robot_torn_tets},
+                   {"env_torn_tets", m.env_torn_tets},
+                   {"env_volume_lost_by_material", m.env_volume_lost_by_material},
                    {"robot_inverted_tets", m.robot_inverted_tets},
                    {"env_inverted_tets", m.env_inverted_tets},
                    {"penetration_m", m.penetration_m}});
@@ -75,6 +77,8 @@ std::string result_to_json(const ReplayResult& r) {
                      {"robot_volume_lost_ratio", s.robot_volume_lost_ratio},
                      {"env_volume_lost_m3", s.env_volume_lost_m3},
                      {"env_volume_lost_ratio", s.env_volume_lost_ratio},
+                     {"robot_volume_torn_m3", s.robot_volume_torn_m3},
+                     {"env_volume_torn_m3", s.env_volume_torn_m3},
                      {"robot_inverted_tets", s.robot_inverted_tets},
                      {"env_inverted_tets", s.env_inverted_tets},
                      {"robot_max_displacement_m", s.robot_max_displacement_m},
@@ -88,6 +92,9 @@ std::string result_to_json(const ReplayResult& r) {
                  {"robot_sim_cost", t.robot_sim_cost},
                  {"env_sim_cost", t.env_sim_cost},
                  {"volume_lost_sum_m3", t.volume_lost_sum_m3},
+                 {"robot_volume_lost_sum_m3", t.robot_volume_lost_sum_m3},
+                 {"env_volume_lost_sum_m3", t.env_volume_lost_sum_m3},
+                 {"torn_volume_m3", t.torn_volume_m3},
                  {"max_robot_volume_lost_m3", t.max_robot_volume_lost_m3},
                  {"max_env_volume_lost_m3", t.max_env_volume_lost_m3},
                  {"max_penetration_m", t.max_penetration_m},

@@ -9,7 +9,7 @@ endfunction()
 
 pliant_validator_error(missing_scenario "nope\\.yaml: file not found" ARGS replay ${_sim_data}/nope.yaml ${_sim_data}/nope.json)
 pliant_validator_error(missing_trajectory "nope\\.json" ARGS replay ${_sim_data}/foam.yaml ${_sim_data}/nope.json)
-pliant_validator_error(bad_setting "validation: speeed: unknown setting \\(known: world, implicit"
+pliant_validator_error(bad_setting "validation: speeed: unknown setting \\(known: world, time_step"
   ARGS replay ${_sim_data}/foam.yaml ${_sim_data}/nope.json --set speeed=1)
 pliant_validator_error(listen_port_range "--listen: 127\\.0\\.0\\.1:99999: expected HOST:PORT with PORT in \\[0, 65535\\]"
   ARGS serve --listen 127.0.0.1:99999 --asset-root ${_sim_data})

@@ -127,6 +127,7 @@ TEST(Replay, ClassicWorldIsSelectableAndMangles) {
   auto w = world_of("foam.yaml");
   const auto t = line(*w, {{0.06, 0.04, 0.06}, {0.06, 0.105, 0.06}, {0.06, 0.04, 0.06}});
   ReplayConfig c = config_from_scenario(w->config);
+  c.rigid_inset = false;  // the full-size cube presses 2 mm deeper: deep enough for the links to stay folded
   const ReplayResult fem = replay(*w, t, c);
   apply_setting(c, "world", "classic");
   const ReplayResult classic = replay(*w, t, c);

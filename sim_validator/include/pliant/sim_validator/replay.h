@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -25,11 +26,13 @@ const char* to_string(WorldKind w);
 WorldKind world_kind_from_string(const std::string& s);
 
 /// @brief Simulation settings. The first block comes from the scenario's `validation` section; the
-/// rest are validator defaults (docs/protocol.md lists them all).
+/// rest are validator defaults. Every field is listed once, with its range and meaning, in the
+/// setting table of settings.cpp, which drives parsing, range checks, defaults, ServerInfo and the
+/// result JSON (docs/protocol.md prints the same table).
 struct ReplayConfig {
   WorldKind world = WorldKind::Fem;
   double time_step = 1.0 / 240.0;  ///< seconds per Bullet step
-  int substeps = 4;                ///< Bullet steps per frame (the tow schedule advances per frame)
+  int substeps = 4;                ///< Bullet steps per frame (progress and garbage collection per frame)
   double speed = 0.05;             ///< towing speed along the path, m/s
   double young_modulus = 5.0e4;    ///< Pa
   double poisson_ratio = 0.3;      ///< [0, 0.499]
@@ -38,11 +41,24 @@ struct ReplayConfig {
   /// kg/m³ of every soft body; 0 = automatic mass scaling, ρ = (λ + 2μ)·(time_step / voxel)², the
   /// lightest density at which explicit FEM steps stay stable (towing is quasi-static).
   double density = 0.0;
-  double damping = 0.01;             ///< Neo-Hookean (Rayleigh) damping coefficient
-  int solver_iterations = 15;        ///< cap of Bullet's Krylov (CG/CR) iterations per FEM step; Bullet's
-                                     ///< own 300 changes volume loss by < 3 % at 3-4x the time (docs/benchmarks.md)
-  double friction = 0.5;             ///< soft-body dynamic friction [0, 1]
-  double margin = 0.25;              ///< soft collision margin, in voxels (toolchain: voxel scale)
+  double damping = 0.01;       ///< Neo-Hookean (Rayleigh) damping coefficient
+  int solver_iterations = 15;  ///< cap of Bullet's Krylov (CG/CR) iterations per FEM step
+  double friction = 0.5;       ///< soft-body dynamic friction [0, 1]
+  double margin = 0.25;        ///< soft collision margin, in voxels (toolchain: voxel scale)
+  /// Inset every rigid shape (robot and environment) by the soft collision margin: Bullet keeps soft
+  /// nodes `margin` away from a rigid surface, so without the inset a path at the planner's zero
+  /// clearance would press the soft surface in by `margin` (docs/protocol.md, "Contact convention").
+  bool rigid_inset = true;
+  /// Tearing: a tet whose largest principal stretch exceeds tear_stretch leaves the mesh: it exerts no
+  /// more force and its whole rest volume counts as lost ("torn"). Nodes left with no intact tet stop
+  /// colliding. Compression, even past inversion, is not a failure: Bullet's Neo-Hookean force
+  /// restores inverted tets (docs/protocol.md, "Tearing").
+  bool tearing = true;
+  double tear_stretch = 2.0;  ///< largest principal stretch above which a tet tears (tension limit)
+  /// Simulate only the soft voxels within this many voxels of the robot's swept volume (the rest of
+  /// each soft body is dropped and the cut is pinned); 0 = whole bodies. docs/benchmarks.md measures
+  /// the loss against whole-body replays.
+  double active_margin = 4.0;
   double gravity = 0.0;              ///< m/s² along −z (the planner has no gravity; 0 by default)
   bool implicit = false;             ///< implicit (backward Euler) elasticity in the FEM world
   double settle_time = 0.5;          ///< seconds simulated after the path, robot held at the goal
@@ -53,17 +69,31 @@ struct ReplayConfig {
   std::size_t max_tets = 200000;     ///< refuse scenes with more tetrahedra than this
 };
 
+/// @brief One row of the setting table: what `--set`, a request's settings map and the scenario's
+/// `validation` section accept.
+struct SettingInfo {
+  std::string name;
+  std::string type;           ///< "number" | "integer" | "bool" | "choice"
+  std::string range;          ///< e.g. "[1e-06, 0.1]" or "fem|classic"
+  std::string unit;           ///< "s", "m/s", "voxels", "" …
+  std::string default_value;  ///< as text
+  std::string doc;
+};
+/// @brief The setting table, in declaration order.
+const std::vector<SettingInfo>& setting_table();
+
 /// @brief Defaults with the scenario's `validation` section applied.
 ReplayConfig config_from_scenario(const core::ScenarioConfig& scenario);
 /// @brief @throws core::Error naming the field when a value is out of range or not finite.
 void validate_config(const ReplayConfig& config);
-/// @brief Set one field by name from text ("world", "time_step", …, "implicit" = true|false), as given
+/// @brief Set one field by name from text ("world", "time_step", …, bools as true|false), as given
 /// by `--set key=value` or a request's settings map. @throws core::Error for an unknown key or a value
 /// that is not a number / out of range (the message names the key and lists the known ones).
 void apply_setting(ReplayConfig& config, const std::string& key, const std::string& value);
-/// @brief Names accepted by apply_setting, in declaration order.
+/// @brief Names accepted by apply_setting, in table order.
 std::vector<std::string> setting_names();
-/// @brief Every setting of `config` as (name, text), in the order of setting_names().
+/// @brief Every setting of `config` as (name, text), in table order; the text parses back to the
+/// same value (shortest round-trip form).
 std::vector<std::pair<std::string, std::string>> setting_values(const ReplayConfig& config);
 
 /// @brief Measures taken when the tow reaches a waypoint.
@@ -74,11 +104,18 @@ struct WaypointMeasure {
   double planned_cost = 0.0;             ///< Eq. 1 cost from the trajectory file (NaN if null)
   double robot_volume_lost_m3 = 0.0;     ///< Σ over robot tets of max(0, V_rest − V)
   double robot_volume_lost_ratio = 0.0;  ///< … / robot rest volume
-  double env_volume_lost_m3 = 0.0;       ///< same over every soft environment body
-  double env_volume_lost_ratio = 0.0;    ///< … / soft environment rest volume
-  std::size_t robot_inverted_tets = 0;   ///< tets with non-positive volume
+  double env_volume_lost_m3 = 0.0;       ///< same over every soft environment body (elastic + torn)
+  double env_volume_lost_ratio = 0.0;    ///< … / soft environment rest volume (whole bodies)
+  double robot_volume_torn_m3 = 0.0;     ///< part of robot_volume_lost_m3 from torn tets
+  double env_volume_torn_m3 = 0.0;       ///< part of env_volume_lost_m3 from torn tets
+  std::size_t robot_torn_tets = 0;
+  std::size_t env_torn_tets = 0;
+  std::size_t robot_inverted_tets = 0;  ///< intact tets with non-positive volume
   std::size_t env_inverted_tets = 0;
   double penetration_m = 0.0;  ///< deepest soft node inside a rigid shape or the other soft body
+  /// env_volume_lost_m3 split by the environment material (its name in the scenario's `materials`,
+  /// or the object's name for an inline material)
+  std::map<std::string, double> env_volume_lost_by_material;
 };
 
 /// @brief State after the path, once the robot has been held at the goal for the settle time.
@@ -89,6 +126,8 @@ struct ResidualMeasure {
   double robot_volume_lost_ratio = 0.0;
   double env_volume_lost_m3 = 0.0;
   double env_volume_lost_ratio = 0.0;
+  double robot_volume_torn_m3 = 0.0;
+  double env_volume_torn_m3 = 0.0;
   std::size_t robot_inverted_tets = 0;
   std::size_t env_inverted_tets = 0;
   double robot_max_displacement_m = 0.0;  ///< largest node offset from its rest place in the robot frame
@@ -98,9 +137,12 @@ struct ResidualMeasure {
 /// @brief Totals over the replay.
 struct ReplayTotals {
   double sim_cost = 0.0;  ///< trapezoid ∫ (robot + env volume lost) ds, ds = |Δp| + r·Δθ (m³·m; Table I "Sim. cost")
-  double robot_sim_cost = 0.0;      ///< same integral, robot only
-  double env_sim_cost = 0.0;        ///< same integral, environment only
-  double volume_lost_sum_m3 = 0.0;  ///< Σ over waypoints of (robot + env) volume lost
+  double robot_sim_cost = 0.0;            ///< same integral, robot only
+  double env_sim_cost = 0.0;              ///< same integral, environment only
+  double volume_lost_sum_m3 = 0.0;        ///< Σ over waypoints of (robot + env) volume lost
+  double robot_volume_lost_sum_m3 = 0.0;  ///< Σ over waypoints, robot only
+  double env_volume_lost_sum_m3 = 0.0;    ///< Σ over waypoints, environment only
+  double torn_volume_m3 = 0.0;            ///< robot + env volume torn by the end of the replay
   double max_robot_volume_lost_m3 = 0.0;
   double max_env_volume_lost_m3 = 0.0;
   double max_penetration_m = 0.0;
@@ -134,12 +176,14 @@ struct ReplayResult {
   double robot_rest_volume_m3 = 0.0;
   std::size_t env_soft_bodies = 0;
   std::size_t env_rigid_bodies = 0;
-  std::size_t env_tets = 0;
+  std::size_t env_tets = 0;  ///< tets simulated (after active_margin cropping)
   std::size_t env_nodes = 0;
   std::size_t env_pinned_nodes = 0;
-  double env_rest_volume_m3 = 0.0;
-  double density = 0.0;    ///< kg/m³ used (after automatic mass scaling)
-  int bullet_version = 0;  ///< BT_BULLET_VERSION, e.g. 324
+  std::size_t env_tets_total = 0;          ///< tets of the whole soft bodies
+  double env_rest_volume_m3 = 0.0;         ///< rest volume of the whole soft bodies
+  double env_active_rest_volume_m3 = 0.0;  ///< rest volume simulated
+  double density = 0.0;                    ///< kg/m³ used (after automatic mass scaling)
+  int bullet_version = 0;                  ///< BT_BULLET_VERSION, e.g. 324
 };
 
 /// @brief What the replay reports while it runs (about once per frame).
