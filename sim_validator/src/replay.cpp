@@ -81,34 +81,47 @@ ReplayResult replay(const core::World& world, const core::TrajectoryFile& traj, 
   };
   record(0, 0);
 
+  // Measures are taken at rest: at each waypoint the robot is held until every node is slower than
+  // settle_speed (at most hold_time), so they do not depend on the towing speed or the time step.
+  const std::size_t hold_steps = std::size_t(std::ceil(cfg.hold_time / cfg.time_step - 1e-9));
   ReplayProgress pr;
-  pr.total_steps = sched.total + settle_steps;
+  pr.total_steps = sched.total + settle_steps + hold_steps * (traj.waypoints.size() - 1);
   pr.waypoints = traj.waypoints.size();
-  std::size_t step = 0, next_wp = 1;
+  std::size_t step = 0, tow = 0, next_wp = 1;
   std::string why;
   const auto finish = [&](ReplayStatus st, const std::string& msg) {
     out.status = st;
     out.message = msg;
   };
   bool stopped = false;
-  while (step < sched.total && !stopped) {
-    if (!scene.step(sched.at(step + 1), why)) {
+  const auto advance = [&](const Eigen::Isometry3d& pose, const char* phase) {
+    if (!scene.step(pose, why)) {
       out.diverged_step = (long long)step;
-      finish(ReplayStatus::Diverged, "diverged at step " + std::to_string(step) + ": " + why);
+      finish(ReplayStatus::Diverged, "diverged at step " + std::to_string(step) + phase + ": " + why);
       stopped = true;
-      break;
+      return false;
     }
     ++step;
-    while (next_wp < traj.waypoints.size() && sched.end_step[next_wp - 1] == step) record(next_wp++, step);
     if (step % std::size_t(cfg.substeps) == 0) {
       scene.collect_garbage();
       pr.step = step;
       pr.sim_time = double(step) * cfg.time_step;
       pr.waypoint = next_wp;
       if (progress && !progress(pr)) {
-        finish(ReplayStatus::Cancelled, "cancelled at step " + std::to_string(step));
+        finish(ReplayStatus::Cancelled, "cancelled at step " + std::to_string(step) + phase);
         stopped = true;
+        return false;
       }
+    }
+    return true;
+  };
+  while (tow < sched.total && !stopped) {
+    if (!advance(sched.at(tow + 1), "")) break;
+    ++tow;
+    while (!stopped && next_wp < traj.waypoints.size() && sched.end_step[next_wp - 1] == tow) {
+      for (std::size_t h = 0; h < hold_steps && scene.max_node_speed() >= cfg.settle_speed; ++h)
+        if (!advance(sched.at(tow), " while holding at a waypoint")) break;
+      if (!stopped) record(next_wp++, step);
     }
   }
   while (!stopped && next_wp < traj.waypoints.size()) record(next_wp++, step);  // zero-length tail segments

@@ -59,8 +59,11 @@ struct ReplayConfig {
   /// each soft body is dropped and the cut is pinned); 0 = whole bodies. docs/benchmarks.md measures
   /// the loss against whole-body replays.
   double active_margin = 4.0;
-  double gravity = 0.0;              ///< m/s² along −z (the planner has no gravity; 0 by default)
-  bool implicit = false;             ///< implicit (backward Euler) elasticity in the FEM world
+  double gravity = 0.0;   ///< m/s² along −z (the planner has no gravity; 0 by default)
+  bool implicit = false;  ///< implicit (backward Euler) elasticity in the FEM world
+  /// At every waypoint the robot is held until every node is slower than settle_speed, for at most
+  /// this long, before the measures are taken (quasi-static measures); 0 = measure on the move.
+  double hold_time = 0.25;
   double settle_time = 0.5;          ///< seconds simulated after the path, robot held at the goal
   double settle_speed = 1.0e-3;      ///< settling ends early once every node is slower (m/s)
   double divergence_speed = 20.0;    ///< a node faster than this (m/s) ⇒ diverged
