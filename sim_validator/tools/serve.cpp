@@ -444,6 +444,10 @@ int run_serve(const ServeOptions& o) {
   // and get INVALID_ARGUMENT with a message (beyond 4x gRPC itself answers RESOURCE_EXHAUSTED)
   builder.SetMaxReceiveMessageSize(int(std::min<double>(4.0 * o.max_request_mb * 1024 * 1024 + 65536, 2.0e9)));
   builder.SetMaxSendMessageSize(256 * 1024 * 1024);
+  // clients may ping every few seconds during a call (the validation pool's keepalive detects a
+  // stopped server that way); gRPC's default answers pings more often than 5 min with GOAWAY
+  builder.AddChannelArgument(GRPC_ARG_HTTP2_MIN_RECV_PING_INTERVAL_WITHOUT_DATA_MS, 1000);
+  builder.AddChannelArgument(GRPC_ARG_HTTP2_MAX_PING_STRIKES, 0);
   builder.RegisterService(&service);
   std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
   if (!server || port == 0) {

@@ -3,6 +3,7 @@
 
 #include <grpcpp/grpcpp.h>
 
+#include <algorithm>
 #include <chrono>
 
 #include "pliant_validator.grpc.pb.h"
@@ -34,8 +35,14 @@ std::string grpc_code_name(int code) {
   return "CODE_" + std::to_string(code);
 }
 
-Client::Client(const std::string& target) : impl_(std::make_unique<Impl>()) {
+Client::Client(const std::string& target, double keepalive_s) : impl_(std::make_unique<Impl>()) {
   grpc::ChannelArguments args;
+  if (keepalive_s > 0.0) {
+    const int ms = int(std::min(keepalive_s, 86400.0) * 1000.0);
+    args.SetInt(GRPC_ARG_KEEPALIVE_TIME_MS, ms);
+    args.SetInt(GRPC_ARG_KEEPALIVE_TIMEOUT_MS, ms);
+    args.SetInt(GRPC_ARG_HTTP2_MAX_PINGS_WITHOUT_DATA, 0);  // keep pinging while a replay runs quietly
+  }
   args.SetMaxReceiveMessageSize(256 * 1024 * 1024);
   args.SetMaxSendMessageSize(256 * 1024 * 1024);
   impl_->channel = grpc::CreateCustomChannel(target, grpc::InsecureChannelCredentials(), args);

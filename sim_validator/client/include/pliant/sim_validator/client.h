@@ -76,7 +76,9 @@ using ValidateProgressCallback = std::function<bool(const ValidateProgress&)>;
 /// one Client may run several calls at once.
 class Client {
  public:
-  explicit Client(const std::string& target);
+  /// @brief `keepalive_s` > 0 pings the server that often during calls and fails them with
+  /// UNAVAILABLE when a ping goes unanswered for as long (a stopped or unreachable server).
+  explicit Client(const std::string& target, double keepalive_s = 0.0);
   ~Client();
   Client(const Client&) = delete;
   Client& operator=(const Client&) = delete;
