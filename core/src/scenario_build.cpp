@@ -106,6 +106,16 @@ RobotModel build_robot(const RobotSpec& spec, double resolution) {
   return RobotModel(body.points, mats, resolution);
 }
 
+std::string scenario_content_sha256(const ScenarioConfig& config, const std::string& yaml_bytes) {
+  std::string hash_input = yaml_bytes;
+  for (const auto& obj : config.environment)
+    if (obj.shape.kind == "mesh") hash_input += "\n" + sha256_hex(read_file(obj.shape.mesh_resolved));
+  if (config.robot.shape.kind == "mesh") hash_input += "\n" + sha256_hex(read_file(config.robot.shape.mesh_resolved));
+  if (config.robot.has_core && config.robot.core_shape.kind == "mesh")
+    hash_input += "\n" + sha256_hex(read_file(config.robot.core_shape.mesh_resolved));
+  return sha256_hex(hash_input);
+}
+
 std::unique_ptr<World> build_world(const ScenarioConfig& config) {
   const GridSpec spec = config.grid.spec();
   const double need_mb = double(estimate_world_memory(config)) / (1024.0 * 1024.0);
@@ -124,7 +134,6 @@ std::unique_ptr<World> build_world(const ScenarioConfig& config) {
   // 1. meshes and primitives
   auto t0 = Clock::now();
   std::error_code ec;
-  std::string hash_input = std::filesystem::is_regular_file(config.path, ec) ? read_file(config.path) : std::string();
   for (const auto& obj : config.environment) {
     ShapeInstance inst;
     try {
@@ -134,12 +143,9 @@ std::unique_ptr<World> build_world(const ScenarioConfig& config) {
     }
     inst.pose = obj.pose.isometry();
     world->shapes.push_back(inst);
-    if (obj.shape.kind == "mesh") hash_input += "\n" + sha256_hex(read_file(obj.shape.mesh_resolved));
   }
-  if (config.robot.shape.kind == "mesh") hash_input += "\n" + sha256_hex(read_file(config.robot.shape.mesh_resolved));
-  if (config.robot.has_core && config.robot.core_shape.kind == "mesh")
-    hash_input += "\n" + sha256_hex(read_file(config.robot.core_shape.mesh_resolved));
-  world->scenario_sha256 = sha256_hex(hash_input);
+  world->scenario_sha256 = scenario_content_sha256(
+      config, std::filesystem::is_regular_file(config.path, ec) ? read_file(config.path) : std::string());
   world->times.meshes = seconds_since(t0);
 
   // 2. solids, profiles and padding, object by object on the sub-grid each one touches

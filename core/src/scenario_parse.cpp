@@ -12,6 +12,7 @@
 #include "pliant/core/error.h"
 #include "pliant/core/scenario.h"
 #include "pliant/core/text.h"
+#include "yaml_field.h"
 
 namespace pliant::core {
 
@@ -19,84 +20,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// A YAML node with the file and key path it came from, for error messages.
-struct Field {
-  YAML::Node node;
-  std::string file;
-  std::string path;
-
-  [[noreturn]] void fail(const std::string& message) const {
-    std::string where = file;
-    if (node.IsDefined() && node.Mark().line >= 0) where += ":" + std::to_string(node.Mark().line + 1);
-    throw Error(format_error(where, path.empty() ? std::string("(top level)") : path, message));
-  }
-  std::string text() const {
-    if (!node.IsDefined() || node.IsNull()) return "null";
-    if (node.IsScalar()) return node.Scalar();
-    std::ostringstream os;
-    os << YAML::Dump(node);
-    std::string s = os.str();
-    for (char& c : s)
-      if (c == '\n') c = ' ';
-    return s;
-  }
-  Field child(const std::string& key) const { return Field{node[key], file, path.empty() ? key : path + "." + key}; }
-  Field item(std::size_t i) const { return Field{node[i], file, path + "[" + std::to_string(i) + "]"}; }
-  bool has(const std::string& key) const { return node.IsMap() && node[key].IsDefined() && !node[key].IsNull(); }
-
-  void expect_map(const std::set<std::string>& allowed) const {
-    if (!node.IsMap()) fail("expected a mapping, got '" + text() + "'");
-    std::set<std::string> seen;
-    for (const auto& kv : node) {
-      const std::string key = kv.first.as<std::string>();
-      const Field f{kv.first, file, path.empty() ? key : path + "." + key};
-      if (!allowed.count(key)) f.fail("unknown key");
-      if (!seen.insert(key).second) f.fail("duplicate key");  // YAML would silently keep the first
-    }
-  }
-  double number(double lo, double hi, bool allow_inf = false) const {
-    if (!node.IsDefined() || node.IsNull()) fail("missing value");
-    if (!node.IsScalar()) fail("expected a number, got '" + text() + "'");
-    double v;
-    try {
-      v = node.as<double>();
-    } catch (const YAML::Exception&) {
-      fail("expected a number, got '" + text() + "'");
-    }
-    if (std::isnan(v)) fail("NaN is not allowed here");
-    if (std::isinf(v) && !allow_inf) fail("must be finite, got '" + text() + "'");
-    if (v < lo || v > hi) {
-      std::ostringstream os;
-      os << "out of range [" << lo << ", " << hi << "], got " << text();
-      fail(os.str());
-    }
-    return v;
-  }
-  long long integer(long long lo, long long hi) const {
-    const double v = number(double(lo), double(hi));
-    if (v != std::floor(v)) fail("expected an integer, got '" + text() + "'");
-    return (long long)v;
-  }
-  std::string string() const {
-    if (!node.IsDefined() || node.IsNull()) fail("missing value");
-    if (!node.IsScalar()) fail("expected a string, got '" + text() + "'");
-    return node.Scalar();
-  }
-  Eigen::Vector3d vec3(double lo, double hi) const {
-    if (!node.IsSequence() || node.size() != 3) fail("expected a list of 3 numbers, got '" + text() + "'");
-    return {item(0).number(lo, hi), item(1).number(lo, hi), item(2).number(lo, hi)};
-  }
-};
+using detail::Field;
+using detail::required;
 
 constexpr double kBig = 1e6;  // metres: anything beyond this is certainly a typo
-
-Field required(const Field& parent, const std::string& key) {
-  Field f = parent.child(key);
-  if (!parent.has(key)) {
-    Field{parent.node, parent.file, f.path}.fail("required key is missing");
-  }
-  return f;
-}
 
 Pose parse_pose(const Field& f) {
   f.expect_map({"position", "quaternion", "rpy_deg"});
@@ -309,6 +236,7 @@ ScenarioConfig parse_scenario(const std::string& text, const std::string& path, 
       obj.shape = parse_shape(o, base_dir, {});
       if (o.has("pose")) obj.pose = parse_pose(o.child("pose"));
       obj.material = parse_material_ref(required(o, "material"), c.materials);
+      if (o.child("material").node.IsScalar()) obj.material_name = o.child("material").node.Scalar();
       if (o.has("sensitivity_profile")) {
         Field p = o.child("sensitivity_profile");
         p.expect_map({"surface", "core", "depth"});
@@ -405,8 +333,22 @@ ScenarioConfig parse_scenario(const std::string& text, const std::string& path, 
   }
   if (top.has("calibration")) {
     Field k = top.child("calibration");
-    k.expect_map({"scale", "unit"});
-    if (k.has("scale")) c.calibration.scale = k.child("scale").number(0.0, 1e30);
+    k.expect_map({"file", "scale", "unit"});
+    if (k.has("file") && (k.has("scale") || k.has("unit")))
+      k.fail("give either file (a calibration.yaml) or scale and unit, not both");
+    if (k.has("file")) {
+      Field f = k.child("file");
+      c.calibration.file = f.string();
+      fs::path p(c.calibration.file);
+      if (p.is_relative()) p = fs::path(base_dir) / p;
+      c.calibration.file_resolved = p.lexically_normal().string();
+      if (!fs::is_regular_file(c.calibration.file_resolved))
+        f.fail("calibration file not found: " + c.calibration.file_resolved);
+    }
+    if (k.has("scale")) {
+      c.calibration.scale = k.child("scale").number(0.0, 1e30);
+      c.calibration.has_scale = true;
+    }
     if (k.has("unit")) c.calibration.unit = k.child("unit").string();
   }
   if (top.has("passages")) {

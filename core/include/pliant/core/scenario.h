@@ -62,6 +62,7 @@ struct EnvironmentObject {
   ShapeSpec shape;
   Pose pose;
   Material material;
+  std::string material_name;  ///< the material's name as written (`foam`, `rigid`); empty when inline
   std::optional<SensitivityProfile> sensitivity_profile;
   std::optional<Padding> padding;
 };
@@ -107,10 +108,14 @@ struct ValidationSection {
   std::map<std::string, std::string> settings;
 };
 
-/// @brief Calibration section (consumed by calibration runs): measured/planned scale.
+/// @brief Calibration section: a calibration file made by `pliant calibrate` (checked against this
+/// scenario and its validator settings when used), or a plain scale given by hand (unchecked).
 struct CalibrationSection {
-  double scale = 1.0;        ///< measured units per Eq. 1 cost unit
-  std::string unit = "m^3";  ///< the measured unit
+  std::string file;           ///< calibration.yaml as written, empty = none
+  std::string file_resolved;  ///< absolute path (relative paths are against the scenario's folder)
+  bool has_scale = false;     ///< `scale` was given
+  double scale = 1.0;         ///< m³ per Eq. 1 cost unit
+  std::string unit = "m^3";   ///< the measured unit (`pliant plan` reports calibrated cost for m^3 only)
 };
 
 /// @brief A named place a path may pass through (e.g. a hole), used to classify paths in benchmarks.
@@ -192,5 +197,10 @@ RobotModel build_robot(const RobotSpec& spec, double resolution);
 
 /// @brief Hex SHA-256 of bytes.
 std::string sha256_hex(const std::string& bytes);
+
+/// @brief The scenario content hash (docs/formats.md): SHA-256 of `yaml_bytes` followed, for every mesh
+/// the scenario references (environment objects in order, then the robot, then its core), by "\n" and
+/// the hex SHA-256 of the mesh file. build_world records it as World::scenario_sha256.
+std::string scenario_content_sha256(const ScenarioConfig& config, const std::string& yaml_bytes);
 
 }  // namespace pliant::core
