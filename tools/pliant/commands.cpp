@@ -21,6 +21,7 @@
 #include "pliant/planners/register.h"
 #include "pliant/planners/sweep.h"
 #include "plot.h"
+#include "progress.h"
 
 namespace pliant::tools {
 
@@ -282,10 +283,7 @@ int run_sweep(const SweepOptions& o) {
   if (tty)
     req.progress = [&](std::size_t done, std::size_t total) {
       std::lock_guard<std::mutex> lock(bar_mutex);
-      const int width = 40, fill = int(width * done / total);
-      std::fprintf(stderr, "\r[%s%s] %zu/%zu", std::string(std::size_t(fill), '#').c_str(),
-                   std::string(std::size_t(width - fill), ' ').c_str(), done, total);
-      if (done == total) std::fprintf(stderr, "\n");
+      draw_progress_bar(done, total);
     };
   const planners::SweepResult r = planners::run_sweep(req);
 

@@ -66,6 +66,23 @@ struct ValidateOptions {
   bool quiet = false;
 };
 
+/// @brief `pliant pipeline SCENARIO -o DIR`: plan → validate → calibrate → report (docs/formats.md).
+struct PipelineOptions {
+  std::string scenario;
+  std::string output;                ///< DIR
+  std::vector<std::string> servers;  ///< HOST:PORT each; empty = start a local pliant-validator
+  std::string variants;              ///< "" = the scenario as written, "all", or "a,b"
+  unsigned runs = 10;                ///< sampling runs per planner (seeds 1..N)
+  std::string planners;              ///< "a,b": seeded runs of these planners ("" = astar path classes on
+                                     ///< astar scenarios, else trrt,gradient_trrt)
+  std::string p_range = "0:1:0.01";  ///< p values of the astar sweep
+  double holdout = 0.5;              ///< share of trajectories held out of the calibration fit
+  std::vector<std::string> sets;     ///< simulation settings key=value
+  unsigned workers = 2;              ///< replays at once on the local server
+  double timeout = 0.0;              ///< seconds per validation, 0 = the server's limit
+  bool quiet = false;
+};
+
 int run_inspect(const InspectOptions& o);
 int run_plan(const PlanOptions& o);
 int run_planners();
@@ -73,5 +90,6 @@ int run_sweep(const SweepOptions& o);
 int run_bench_astar(const BenchOptions& o);
 int run_validate(const ValidateOptions& o);
 int run_bench_sampling(const SamplingBenchOptions& o);
+int run_pipeline(const PipelineOptions& o);
 
 }  // namespace pliant::tools

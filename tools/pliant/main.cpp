@@ -83,6 +83,24 @@ int main(int argc, char** argv) {
   validate->add_option("-o,--output", vo.output, "validation result JSON to write");
   validate->add_flag("-q,--quiet", vo.quiet, "no progress on stderr");
 
+  PipelineOptions plo;
+  auto* pipeline = app.add_subcommand("pipeline", "plan, validate in Bullet, calibrate and report (Table I) in one go");
+  pipeline->add_option("scenario", plo.scenario, "scenario YAML file")->required();
+  pipeline->add_option("-o,--output", plo.output, "output directory (created)")->required();
+  pipeline->add_option("--server", plo.servers,
+                       "HOST:PORT of a pliant-validator serve (repeatable; default: start one on a free port)");
+  pipeline->add_option("--variants", plo.variants, "all, or a comma list of the scenario's variants");
+  pipeline->add_option("--runs", plo.runs, "seeded runs per sampling planner, seeds 1..N (default 10)");
+  pipeline->add_option("--planners", plo.planners,
+                       "comma list of planners for seeded runs (default: astar path classes on astar scenarios, "
+                       "else trrt,gradient_trrt)");
+  pipeline->add_option("--p", plo.p_range, "p values of the astar sweep, FROM:TO:STEP or a list (default 0:1:0.01)");
+  pipeline->add_option("--holdout", plo.holdout, "share of trajectories held out of the fit, [0, 1) (default 0.5)");
+  pipeline->add_option("--set", plo.sets, "simulation setting key=value (repeatable; docs/protocol.md)");
+  pipeline->add_option("--workers", plo.workers, "replays at once on the local server (default 2)");
+  pipeline->add_option("--timeout", plo.timeout, "seconds per validation (default: the server's limit)");
+  pipeline->add_flag("-q,--quiet", plo.quiet, "no progress output");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -105,6 +123,7 @@ int main(int argc, char** argv) {
         if (*planners) return run_planners();
         if (*validate) return run_validate(vo);
         if (*sweep) return run_sweep(so);
+        if (*pipeline) return run_pipeline(plo);
         if (*bench_astar) return run_bench_astar(bo);
         if (*bench_sampling) return run_bench_sampling(sbo);
         return 0;

@@ -1,9 +1,11 @@
-// plot.cpp — draws the length/deformation scatter of a sweep with the Pareto front and class labels.
+// plot.cpp — draws the length/deformation scatter of a sweep with the Pareto front and class labels,
+// and the calibration plots (totals scatter with the fit line, one trajectory along its waypoints).
 #include "plot.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <set>
 
 namespace pliant::tools {
 
@@ -39,6 +41,39 @@ void axis(double maxv, double& top, double& step) {
   step = (m <= 1 ? 1 : m <= 2 ? 2 : m <= 5 ? 5 : 10) * mag;
   top = std::ceil(maxv / step) * step;
 }
+/// Plot area with linear axes from 0 (x from `x0`) to "nice" maxima, grid lines, ticks and labels.
+struct Frame {
+  int W = 900, H = 600, L = 90, R = 60, T = 50, B = 70;
+  double x0 = 0, xtop = 1, xstep = 1, ytop = 1, ystep = 1;
+  int px(double v) const { return L + int(std::lround((v - x0) / (xtop - x0) * (W - L - R))); }
+  int py(double v) const { return T + (H - T - B) - int(std::lround(v / ytop * (H - T - B))); }
+  Image draw(double xmax, double ymax, const std::string& xlabel, const std::string& ylabel, const std::string& title) {
+    axis(xmax, xtop, xstep);
+    axis(ymax, ytop, ystep);
+    Image im(W, H);
+    for (double v = x0; v <= xtop + 1e-9 * xtop; v += xstep) {
+      line(im, px(v), T, px(v), H - B, 230, 230, 230);
+      core::draw_text(im, px(v) - core::text_width(num(v)) / 2, H - B + 8, num(v), 0, 0, 0);
+    }
+    for (double v = 0; v <= ytop + 1e-9 * ytop; v += ystep) {
+      line(im, L, py(v), W - R, py(v), 230, 230, 230);
+      core::draw_text(im, L - 8 - core::text_width(num(v)), py(v) - 3, num(v), 0, 0, 0);
+    }
+    line(im, L, H - B, W - R, H - B, 0, 0, 0);
+    line(im, L, T, L, H - B, 0, 0, 0);
+    core::draw_text(im, L + (W - L - R) / 2 - core::text_width(xlabel) / 2, H - 30, xlabel, 0, 0, 0);
+    core::draw_text(im, L - 40, T - 16, ylabel, 0, 0, 0);
+    core::draw_text(im, W / 2 - core::text_width(title, 2) / 2, 8, title, 0, 0, 0, 2);
+    return im;
+  }
+};
+void ring(Image& im, int cx, int cy, int rad, const std::uint8_t* c) {
+  for (int y = -rad; y <= rad; ++y)
+    for (int x = -rad; x <= rad; ++x)
+      if (x * x + y * y <= rad * rad && x * x + y * y >= (rad - 2) * (rad - 2))
+        im.set(cx + x, cy + y, c[0], c[1], c[2]);
+}
+constexpr double kCm3 = 1e6;  // m³ → cm³ on the calibration axes
 }  // namespace
 
 Image plot_pareto(const planners::SweepResult& sweep, const std::string& title) {
@@ -99,6 +134,69 @@ Image plot_pareto(const planners::SweepResult& sweep, const std::string& title) 
     }
   }
   core::draw_text(im, W - R + 20, std::min(legend_y + 6, H - 20), "* = PARETO FRONT", 80, 80, 80);
+  return im;
+}
+
+Image plot_calibration_totals(const std::vector<core::CalibrationSample>& samples,
+                              const core::CalibrationResult& calibration, const std::string& title) {
+  double xmax = 0, ymax = 0;
+  for (const auto& s : samples)
+    if (s.usable()) {
+      xmax = std::max(xmax, s.planned_total);
+      ymax = std::max(ymax, s.measured_total_m3 * kCm3);
+    }
+  const bool line_ok = std::isfinite(calibration.scale);
+  if (line_ok) ymax = std::max(ymax, calibration.scale * xmax * kCm3);
+  Frame f;
+  Image im = f.draw(xmax, ymax, "PLANNED COST (SUM OF EQ. 1 OVER WAYPOINTS)", "MEASURED VOLUME LOST (CM3)", title);
+  if (line_ok) {  // y = scale x, clipped to the frame
+    const double xend = std::min(f.xtop, calibration.scale > 0 ? f.ytop / (calibration.scale * kCm3) : f.xtop);
+    line(im, f.px(0), f.py(0), f.px(xend), f.py(calibration.scale * xend * kCm3), 120, 120, 120);
+  }
+  const std::set<std::string> held(calibration.heldout_ids.begin(), calibration.heldout_ids.end());
+  static const std::uint8_t train[3] = {31, 119, 180}, test[3] = {214, 39, 40};
+  for (const auto& s : samples) {
+    if (!s.usable()) continue;
+    const int x = f.px(s.planned_total), y = f.py(s.measured_total_m3 * kCm3);
+    if (held.count(s.id))
+      ring(im, x, y, 6, test);
+    else
+      disc(im, x, y, 4, train);
+  }
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "LINE: SCALE %.4g M3 PER COST UNIT", calibration.scale);
+  core::draw_text(im, f.L + 12, f.T + 6, buf, 80, 80, 80);
+  disc(im, f.L + 16, f.T + 24, 4, train);
+  core::draw_text(im, f.L + 26, f.T + 21, "TRAINING", 0, 0, 0);
+  ring(im, f.L + 16, f.T + 40, 6, test);
+  core::draw_text(im, f.L + 26, f.T + 37, "HELD OUT", 0, 0, 0);
+  return im;
+}
+
+Image plot_calibration_trajectory(const core::CalibrationSample& sample, const std::vector<double>& calibrated_m3,
+                                  const std::string& title) {
+  double ymax = 0;
+  const std::size_t n = std::min(sample.measured_m3.size(), calibrated_m3.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    ymax = std::max(ymax, sample.measured_m3[i] * kCm3);
+    if (std::isfinite(calibrated_m3[i])) ymax = std::max(ymax, calibrated_m3[i] * kCm3);
+  }
+  Frame f;
+  const double last = sample.waypoint_index.empty() ? 1.0 : double(sample.waypoint_index.back());
+  Image im = f.draw(std::max(1.0, last), ymax, "WAYPOINT", "VOLUME LOST PER WAYPOINT (CM3)", title);
+  static const std::uint8_t measured[3] = {31, 119, 180}, planned[3] = {214, 39, 40};
+  for (std::size_t i = 1; i < n; ++i) {
+    const double xa = double(sample.waypoint_index[i - 1]), xb = double(sample.waypoint_index[i]);
+    line(im, f.px(xa), f.py(sample.measured_m3[i - 1] * kCm3), f.px(xb), f.py(sample.measured_m3[i] * kCm3),
+         measured[0], measured[1], measured[2]);
+    if (std::isfinite(calibrated_m3[i - 1]) && std::isfinite(calibrated_m3[i]))
+      line(im, f.px(xa), f.py(calibrated_m3[i - 1] * kCm3), f.px(xb), f.py(calibrated_m3[i] * kCm3), planned[0],
+           planned[1], planned[2]);
+  }
+  disc(im, f.L + 16, f.T + 9, 4, measured);
+  core::draw_text(im, f.L + 26, f.T + 6, "MEASURED (BULLET)", 0, 0, 0);
+  disc(im, f.L + 16, f.T + 25, 4, planned);
+  core::draw_text(im, f.L + 26, f.T + 22, "CALIBRATED PLANNED COST", 0, 0, 0);
   return im;
 }
 
