@@ -67,3 +67,19 @@ pliant_cli_error(trrt_bad_param "trrt: gradient_step: unknown parameter"
   ARGS plan ${PROJECT_SOURCE_DIR}/configs/wall_6dof.yaml --planner trrt --set gradient_step=0.1)
 add_test(NAME cli.planners COMMAND pliant planners)
 set_tests_properties(cli.planners PROPERTIES PASS_REGULAR_EXPRESSION "direct .*\n +step +double")
+
+# `pliant pipeline`: bad output directory, unknown variant or planner, no planner result, bad option values
+set(_pipe_scene ${PLIANT_TEST_DATA}/scenarios/pipeline_small.yaml)
+pliant_cli_error(pipeline_output_is_file "-o: .*keep_pipeline\\.txt: exists and is not a directory"
+  ARGS pipeline ${_pipe_scene} -o ${_work}/keep_pipeline.txt -q KEEP ${_work}/keep_pipeline.txt)
+pliant_cli_error(pipeline_unknown_variant "unknown variant 'squishy'"
+  ARGS pipeline ${_pipe_scene} -o ${_work}/pipeline_variant --variants foam,squishy -q)
+pliant_cli_error(pipeline_unknown_planner "planner: nope: unknown planner"
+  ARGS pipeline ${_pipe_scene} -o ${_work}/pipeline_planner --planners trrt,nope -q)
+pliant_cli_error(pipeline_no_path "no planner found a path \\(astar at p=0: no_path"
+  ARGS pipeline ${PROJECT_SOURCE_DIR}/configs/multi_cost.yaml --variants hard_robot_hard_env --p 0,0.5,1
+       -o ${_work}/pipeline_no_path -q)
+pliant_cli_error(pipeline_bad_holdout "--holdout: 1\\.0+: must be in \\[0, 1\\)"
+  ARGS pipeline ${_pipe_scene} -o ${_work}/pipeline_holdout --holdout 1 -q)
+pliant_cli_error(pipeline_bad_setting "validation: .*no trajectory could be validated \\(INVALID_ARGUMENT: .*speeed: unknown setting"
+  ARGS pipeline ${_pipe_scene} -o ${_work}/pipeline_setting --p 0 --set speeed=1 -q)

@@ -345,6 +345,13 @@ int run_pipeline(const PipelineOptions& o) {
     write_text_file_atomic((dir / "validations" / (e.id + ".json")).string(), out.result.result_json);
   }
   local.reset();  // the local server is not needed any more
+  // no validation produced a result (every request refused, every server gone): that is an error
+  if (std::none_of(outcomes.begin(), outcomes.end(), [](const auto& out) { return out.result.ok(); })) {
+    const auto& first = outcomes.front();
+    throw Error(format_error(
+        "validation", first.id,
+        "no trajectory could be validated (" + first.result.code_name + ": " + one_line(first.result.error) + ")"));
+  }
 
   // 3. calibrate, 4. report
   PipelineReport report;

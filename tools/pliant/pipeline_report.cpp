@@ -80,7 +80,7 @@ VariantCalibration calibrate_variant(const std::string& dir, const std::string& 
     } else if (!e->validation_json.empty()) {
       samples.push_back(make_sample(e->trajectory, e->validation_json, world, labels, e->id));
       const CalibrationSample& s = samples.back();
-      e->planned = s.planned_total;
+      e->planned = e->trajectory.totals.deformation;  // also for results that are not usable
       if (s.usable()) e->simulated = s.measured_total_m3;
       if (!s.usable() && e->status == "ok") {
         e->status = s.status;

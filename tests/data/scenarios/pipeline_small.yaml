@@ -1,6 +1,6 @@
 # a small 3-DOF scene for `pliant pipeline` tests: a thick and a thin foam wall across most of a
-# corridor; a rigid 20 mm cube goes through the thick one, the thin one, or around their free side. 10 mm voxels, 14 x 16 x 6 voxels; replays in
-# about a second.
+# corridor; a rigid 20 mm cube goes through the thick wall, the thin one, or around their free
+# side (4 A* path classes). 10 mm voxels, 14 x 16 x 6 voxels; each replay takes well under a second.
 name: pipeline_small
 grid: {origin: [0, 0, 0], size: [0.14, 0.16, 0.06], resolution: 0.01}
 materials:
@@ -14,5 +14,5 @@ goal: {position: [0.05, 0.14, 0.03]}
 planner: {name: astar, params: {p: 0.5, connectivity: 26}}
 validation: {speed: 0.1}
 variants:
-  hard_robot_soft_env: {}
-  soft_robot_soft_env: {robot: {deformability: 0.5, sensitivity: 2.0}}
+  foam: {}
+  softer_foam: {materials: {foam: {deformability: 0.8, sensitivity: 0.5}}}
