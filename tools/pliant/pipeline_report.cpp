@@ -86,9 +86,7 @@ VariantCalibration calibrate_variant(const std::string& dir, const std::string& 
         e->status = s.status;
         e->reason = s.reason;
       }
-      if (settings.empty())
-        for (const auto& [k, v] : json::parse(e->validation_json).at("settings").items())
-          settings[k] = v.is_string() ? v.get<std::string>() : v.dump();
+      if (settings.empty() && s.usable()) settings = s.validator_settings;
     } else {
       continue;  // planning found no path: not a sample
     }
