@@ -53,11 +53,14 @@ std::string trajectory_to_json(const TrajectoryFile& t) {
   for (const auto& [k, v] : t.stats) stats[k] = num(v);
   j["stats"] = stats;
   json wps = json::array();
-  for (const auto& w : t.waypoints) {
+  for (std::size_t i = 0; i < t.waypoints.size(); ++i) {
+    const auto& w = t.waypoints[i];
     const auto& q = w.pose.orientation;
     wps.push_back({{"position", {w.pose.position.x(), w.pose.position.y(), w.pose.position.z()}},
                    {"orientation", {q.w(), q.x(), q.y(), q.z()}},
                    {"cost", num(w.cost)}});
+    if (t.calibration && i < t.calibration->waypoint_cost_m3.size())
+      wps.back()["calibrated_cost_m3"] = num(t.calibration->waypoint_cost_m3[i]);
   }
   j["waypoints"] = wps;
   j["totals"] = {{"waypoints", t.totals.waypoints},
@@ -66,6 +69,13 @@ std::string trajectory_to_json(const TrajectoryFile& t) {
                  {"deformation", num(t.totals.deformation)},
                  {"cost_integral", num(t.totals.cost_integral)},
                  {"max_cost", num(t.totals.max_cost)}};
+  if (t.calibration) {
+    j["totals"]["calibrated_deformation_m3"] = num(t.calibration->total_m3);
+    j["calibration"] = {{"source", t.calibration->source},
+                        {"method", t.calibration->method},
+                        {"scale", num(t.calibration->scale)},
+                        {"unit", "m^3"}};
+  }
   return j.dump(2) + "\n";
 }
 
@@ -137,6 +147,20 @@ TrajectoryFile trajectory_from_json(const std::string& text, const std::string& 
     const json& c = need(w, "cost", path, f + ".");
     wp.cost = c.is_null() ? std::numeric_limits<double>::quiet_NaN() : need_number(c, path, f + ".cost");
     t.waypoints.push_back(wp);
+  }
+  if (j.contains("calibration")) {  // written by `pliant plan` with a calibration; older files have none
+    const json& k = j["calibration"];
+    TrajectoryCalibration cal;
+    cal.source = need(k, "source", path, "calibration.").get<std::string>();
+    cal.method = need(k, "method", path, "calibration.").get<std::string>();
+    cal.scale = need_number(need(k, "scale", path, "calibration."), path, "calibration.scale");
+    for (std::size_t i = 0; i < wps.size(); ++i) {
+      const std::string f = "waypoints[" + std::to_string(i) + "].calibrated_cost_m3";
+      const json& c = need(wps[i], "calibrated_cost_m3", path, "waypoints[" + std::to_string(i) + "].");
+      cal.waypoint_cost_m3.push_back(c.is_null() ? std::numeric_limits<double>::quiet_NaN() : need_number(c, path, f));
+      cal.total_m3 += cal.waypoint_cost_m3.back();
+    }
+    t.calibration = cal;
   }
   if (j.contains("totals") && j["totals"].is_object()) {
     const json& to = j["totals"];

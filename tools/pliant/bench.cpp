@@ -9,8 +9,8 @@
 
 #include "commands.h"
 #include "pliant/core/error.h"
-#include "pliant/core/text.h"
 #include "pliant/core/scenario.h"
+#include "pliant/core/text.h"
 #include "pliant/core/trajectory.h"
 #include "pliant/planners/astar.h"
 #include "pliant/planners/bench_sampling.h"

@@ -13,6 +13,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "local_replay.h"
+#include "pliant/core/calibration.h"
 #include "pliant/core/error.h"
 #include "pliant/core/image.h"
 #include "pliant/core/scenario.h"
@@ -180,10 +182,66 @@ int run_inspect(const InspectOptions& o) {
   return 0;
 }
 
+TrajectoryFile make_trajectory_file(const std::string& scenario_path, const World& world,
+                                    const std::string& planner_name, const Planner& planner, const PlanRequest& req,
+                                    const PlanResult& res, double build_s) {
+  TrajectoryFile t;
+  t.planner = planner_name;
+  t.params = planner.params().values();
+  t.seed = req.seed;
+  t.status = res.status;
+  t.message = res.message;
+  t.plan_time = res.plan_time;
+  t.build_time = build_s;
+  t.scenario_path = std::filesystem::absolute(scenario_path).lexically_normal().string();
+  t.scenario_name = world.config.name;
+  t.scenario_sha256 = world.scenario_sha256;
+  t.stats = res.stats;
+  t.waypoints = res.waypoints;
+  t.totals = compute_totals(res.waypoints, world.robot.radius());
+  return t;
+}
+
+namespace {
+
+/// The calibration `plan` applies: --calibration, else the scenario's calibration section. A
+/// calibration file is checked against this scenario (hash without its calibration section, variant,
+/// validator settings) before planning.
+struct PlanCalibration {
+  std::string source;
+  CalibrationResult result;
+};
+
+std::optional<PlanCalibration> plan_calibration(const std::string& option, const ScenarioConfig& cfg) {
+  const std::string file = !option.empty() ? option : cfg.calibration.file_resolved;
+  if (file.empty()) {
+    if (!cfg.calibration.has_scale) return std::nullopt;
+    if (cfg.calibration.unit != "m^3")
+      throw Error(format_error(cfg.path, "calibration.unit",
+                               "'" + cfg.calibration.unit + "': pliant plan reports calibrated cost in m^3 only"));
+    PlanCalibration c;
+    c.source = "scenario calibration.scale";
+    c.result.method = CalibrationMethod::TotalsLeastSquares;
+    c.result.scale = cfg.calibration.scale;
+    return c;
+  }
+  const CalibrationFile f = read_calibration(file);
+  CalibrationTarget target;
+  target.scenario_path = cfg.path;
+  target.scenario_sha256 = calibration_scenario_sha256(cfg);
+  target.variant = cfg.variant;
+  target.validator_settings = reported_settings(sim_validator::config_from_scenario(cfg));
+  check_calibration(f, file, target);
+  return PlanCalibration{file, f.result};
+}
+
+}  // namespace
+
 int run_plan(const PlanOptions& o) {
   planners::register_builtin_planners();
   const auto sets = parse_key_values(o.sets);  // before building the world, so a typo fails fast
   ScenarioConfig cfg = load_scenario(o.scenario, o.variant);
+  const std::optional<PlanCalibration> calibration = plan_calibration(o.calibration, cfg);
   const std::string name = o.planner.empty() ? cfg.planner.name : o.planner;
   std::map<std::string, std::string> params;
   if (name == cfg.planner.name) params = cfg.planner.params;  // scenario params belong to its planner
@@ -204,20 +262,16 @@ int run_plan(const PlanOptions& o) {
     throw Error(format_error("--time-limit", std::to_string(req.time_limit), "must be a positive number of seconds"));
   PlanResult res = planner->solve(req);
 
-  TrajectoryFile t;
-  t.planner = name;
-  t.params = planner->params().values();
-  t.seed = req.seed;
-  t.status = res.status;
-  t.message = res.message;
-  t.plan_time = res.plan_time;
-  t.build_time = build_s;
-  t.scenario_path = std::filesystem::absolute(o.scenario).lexically_normal().string();
-  t.scenario_name = cfg.name;
-  t.scenario_sha256 = world->scenario_sha256;
-  t.stats = res.stats;
-  t.waypoints = res.waypoints;
-  t.totals = compute_totals(res.waypoints, world->robot.radius());
+  TrajectoryFile t = make_trajectory_file(o.scenario, *world, name, *planner, req, res, build_s);
+  if (calibration) {
+    TrajectoryCalibration c;
+    c.source = calibration->source;
+    c.method = calibration->source == "scenario calibration.scale" ? "manual" : to_string(calibration->result.method);
+    c.scale = calibration->result.scale;
+    c.waypoint_cost_m3 = calibrated_waypoint_costs(calibration->result, *world, t.waypoints);
+    for (double v : c.waypoint_cost_m3) c.total_m3 += v;
+    t.calibration = c;
+  }
   if (!o.output.empty()) write_text_file_atomic(o.output, trajectory_to_json(t));
 
   std::printf("planner      %s (seed %llu)\n", name.c_str(), t.seed);
@@ -228,6 +282,9 @@ int run_plan(const PlanOptions& o) {
     if (res.stats.count("length_steps")) std::printf(" (%.4f voxel steps)", res.stats.at("length_steps"));
     std::printf(", rotation %.3f rad, deformation %.6g, cost integral %.6g\n", t.totals.rotation_rad,
                 t.totals.deformation, t.totals.cost_integral);
+    if (t.calibration)
+      std::printf("calibrated   %.6g m^3 (%s, scale %.6g m^3 per cost unit, %s)\n", t.calibration->total_m3,
+                  t.calibration->method.c_str(), t.calibration->scale, t.calibration->source.c_str());
     if (res.stats.count("expansions"))
       std::printf("search       %.0f expansions, %.0f unique states evaluated\n", res.stats.at("expansions"),
                   res.stats.at("states_evaluated"));

@@ -2,9 +2,18 @@
 #pragma once
 
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
+
+namespace pliant::core {
+class Planner;
+struct PlanRequest;
+struct PlanResult;
+struct TrajectoryFile;
+struct World;
+}  // namespace pliant::core
 
 namespace pliant::tools {
 
@@ -24,7 +33,8 @@ struct PlanOptions {
   std::vector<std::string> sets;  ///< key=value
   std::optional<unsigned long long> seed;
   std::optional<double> time_limit;
-  std::string output;  ///< trajectory JSON path, empty = none
+  std::string output;       ///< trajectory JSON path, empty = none
+  std::string calibration;  ///< calibration.yaml (overrides the scenario's calibration section), empty = none
 };
 
 struct SweepOptions {
@@ -66,12 +76,40 @@ struct ValidateOptions {
   bool quiet = false;
 };
 
+/// @brief `pliant calibrate SCENARIO [TRAJ...]`: validate trajectories and fit planned cost to measured loss.
+struct CalibrateOptions {
+  std::string scenario;
+  std::string variant;
+  std::vector<std::string> trajectories;  ///< given trajectory files (else planned: seeds 1..runs)
+  std::string planner;                    ///< empty = the scenario's planner.name
+  std::vector<std::string> planner_sets;  ///< planner parameter key=value
+  unsigned runs = 10;
+  bool runs_given = false;
+  std::optional<double> time_limit;  ///< per planner run (default: the scenario's planner.time_limit)
+  std::vector<std::string> servers;  ///< HOST:PORT of pliant-validator serve; empty = in-process replays
+  std::vector<std::string> sets;     ///< validator settings key=value
+  double holdout = 0.5;              ///< held-out fraction
+  std::string method = "totals_least_squares";
+  unsigned jobs = 0;    ///< planners / replay processes at once (0 = one per core)
+  std::string output;   ///< calibration.yaml
+  std::string plot;     ///< PNG prefix: PREFIX_scatter.png, PREFIX_trajectory.png
+  std::string samples;  ///< samples JSON
+  bool quiet = false;
+};
+
 int run_inspect(const InspectOptions& o);
+int run_calibrate(const CalibrateOptions& o);
 int run_plan(const PlanOptions& o);
 int run_planners();
 int run_sweep(const SweepOptions& o);
 int run_bench_astar(const BenchOptions& o);
 int run_validate(const ValidateOptions& o);
 int run_bench_sampling(const SamplingBenchOptions& o);
+
+/// @brief The trajectory file of one planner run (shared by `plan` and `calibrate`).
+core::TrajectoryFile make_trajectory_file(const std::string& scenario_path, const core::World& world,
+                                          const std::string& planner_name, const core::Planner& planner,
+                                          const core::PlanRequest& request, const core::PlanResult& result,
+                                          double build_s);
 
 }  // namespace pliant::tools

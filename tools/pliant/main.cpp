@@ -36,6 +36,33 @@ int main(int argc, char** argv) {
   auto* tl_opt = plan->add_option("--time-limit", time_limit, "seconds (default: the scenario's planner.time_limit)");
   plan->add_option("-o,--output", po.output, "trajectory JSON file to write");
   plan->add_option("--variant", po.variant, "apply one of the scenario's variants (material overrides)");
+  plan->add_option("--calibration", po.calibration,
+                   "calibration.yaml (pliant calibrate): report calibrated cost in m^3 (default: the scenario's "
+                   "calibration section)");
+
+  CalibrateOptions co;
+  double calib_time_limit = 0;
+  auto* calibrate =
+      app.add_subcommand("calibrate", "validate trajectories in Bullet and fit planned cost to measured volume loss");
+  calibrate->add_option("scenario", co.scenario, "scenario YAML file")->required();
+  calibrate->add_option("trajectories", co.trajectories, "trajectory files (default: plan seeds 1..--runs)");
+  calibrate->add_option("--planner", co.planner, "planner for the runs (default: the scenario's planner.name)");
+  calibrate->add_option("--planner-set", co.planner_sets, "planner parameter key=value (repeatable)");
+  auto* runs_opt = calibrate->add_option("--runs", co.runs, "planner runs, seeds 1..N (default 10)");
+  auto* ctl_opt = calibrate->add_option("--time-limit", calib_time_limit,
+                                        "seconds per planner run (default: the scenario's planner.time_limit)");
+  calibrate->add_option("--server", co.servers,
+                        "HOST:PORT of a pliant-validator serve (repeatable; default: replay in-process)");
+  calibrate->add_option("--holdout", co.holdout, "share of the samples held out to test the fit, [0, 1) (default 0.5)");
+  calibrate->add_option("--method", co.method,
+                        "scale applied: ratio_mean, totals_least_squares (default) or per_material");
+  calibrate->add_option("--variant", co.variant, "apply one of the scenario's variants");
+  calibrate->add_option("--set", co.sets, "validator setting key=value (repeatable; docs/protocol.md)");
+  calibrate->add_option("--jobs", co.jobs, "planners / replay processes at once (default: one per core)");
+  calibrate->add_option("-o,--output", co.output, "calibration.yaml to write")->required();
+  calibrate->add_option("--plot", co.plot, "PNG prefix: PREFIX_scatter.png and PREFIX_trajectory.png");
+  calibrate->add_option("--samples", co.samples, "write every sample (planned and measured per waypoint) as JSON");
+  calibrate->add_flag("-q,--quiet", co.quiet, "no progress bar");
 
   SweepOptions so;
   auto* sweep = app.add_subcommand("sweep", "run astar over many values of p; path classes and the Pareto front");
@@ -103,6 +130,11 @@ int main(int argc, char** argv) {
           return run_plan(po);
         }
         if (*planners) return run_planners();
+        if (*calibrate) {
+          co.runs_given = runs_opt->count() > 0;
+          if (*ctl_opt) co.time_limit = calib_time_limit;
+          return run_calibrate(co);
+        }
         if (*validate) return run_validate(vo);
         if (*sweep) return run_sweep(so);
         if (*bench_astar) return run_bench_astar(bo);

@@ -39,12 +39,47 @@ void axis(double maxv, double& top, double& step) {
   step = (m <= 1 ? 1 : m <= 2 ? 2 : m <= 5 ? 5 : 10) * mag;
   top = std::ceil(maxv / step) * step;
 }
+
+/// Plot area with "nice" axes: grid lines, tick labels, axis labels and a title.
+struct Frame {
+  int left = 0, top = 0, width = 0, height = 0;
+  double xbot = 0, xtop = 1, ybot = 0, ytop = 1;
+  int px(double v) const { return left + int(std::lround((v - xbot) / (xtop - xbot) * width)); }
+  int py(double v) const { return top + height - int(std::lround((v - ybot) / (ytop - ybot) * height)); }
+};
+
+Frame draw_frame(Image& im, int left, int right, int top, int bottom, double xbot, double xmax, double ymax,
+                 const std::string& x_label, const std::string& y_label, const std::string& title) {
+  Frame f;
+  f.left = left;
+  f.top = top;
+  f.width = im.width - left - right;
+  f.height = im.height - top - bottom;
+  double xstep, ystep;
+  axis(xmax, f.xtop, xstep);
+  axis(ymax, f.ytop, ystep);
+  f.xbot = std::max(0.0, std::floor(xbot / xstep) * xstep);
+  for (double v = f.xbot; v <= f.xtop + 1e-9 * xstep; v += xstep) {
+    line(im, f.px(v), top, f.px(v), top + f.height, 230, 230, 230);
+    core::draw_text(im, f.px(v) - core::text_width(num(v)) / 2, top + f.height + 8, num(v), 0, 0, 0);
+  }
+  for (double v = 0; v <= f.ytop + 1e-9 * ystep; v += ystep) {
+    line(im, left, f.py(v), left + f.width, f.py(v), 230, 230, 230);
+    core::draw_text(im, left - 8 - core::text_width(num(v)), f.py(v) - 3, num(v), 0, 0, 0);
+  }
+  line(im, left, top + f.height, left + f.width, top + f.height, 0, 0, 0);
+  line(im, left, top, left, top + f.height, 0, 0, 0);
+  core::draw_text(im, left + f.width / 2 - core::text_width(x_label) / 2, im.height - 30, x_label, 0, 0, 0);
+  core::draw_text(im, std::max(4, left - 60), top - 16, y_label, 0, 0, 0);
+  core::draw_text(im, left + f.width / 2 - core::text_width(title, 2) / 2, 8, title, 0, 0, 0, 2);
+  return f;
+}
+
 }  // namespace
 
 Image plot_pareto(const planners::SweepResult& sweep, const std::string& title) {
   const int W = 900, H = 600, L = 90, R = 330, T = 50, B = 70;
   Image im(W, H);
-  const int pw = W - L - R, ph = H - T - B;
   double xmax = 1, ymax = 1, xmin = 1e300;
   for (const auto& c : sweep.classes) {
     xmax = std::max(xmax, c.length_steps);
@@ -52,27 +87,10 @@ Image plot_pareto(const planners::SweepResult& sweep, const std::string& title) 
     ymax = std::max(ymax, c.deformation);
   }
   if (sweep.classes.empty()) xmin = 0;
-  double xtop, xstep, ytop, ystep;
-  axis(xmax, xtop, xstep);
-  axis(ymax, ytop, ystep);
-  const double xbot = std::max(0.0, std::floor(xmin * 0.9 / xstep) * xstep);
-  const auto px = [&](double v) { return L + int(std::lround((v - xbot) / (xtop - xbot) * pw)); };
-  const auto py = [&](double v) { return T + ph - int(std::lround(v / ytop * ph)); };
-  // axes, grid and ticks
-  for (double v = xbot; v <= xtop + 1e-9; v += xstep) {
-    line(im, px(v), T, px(v), T + ph, 230, 230, 230);
-    core::draw_text(im, px(v) - core::text_width(num(v)) / 2, T + ph + 8, num(v), 0, 0, 0);
-  }
-  for (double v = 0; v <= ytop + 1e-9; v += ystep) {
-    line(im, L, py(v), L + pw, py(v), 230, 230, 230);
-    core::draw_text(im, L - 8 - core::text_width(num(v)), py(v) - 3, num(v), 0, 0, 0);
-  }
-  line(im, L, T + ph, L + pw, T + ph, 0, 0, 0);
-  line(im, L, T, L, T + ph, 0, 0, 0);
-  core::draw_text(im, L + pw / 2 - core::text_width("PATH LENGTH (VOXEL STEPS)") / 2, H - 30,
-                  "PATH LENGTH (VOXEL STEPS)", 0, 0, 0);
-  core::draw_text(im, L - 40, T - 16, "DEFORMATION (EQ. 1 COST)", 0, 0, 0);
-  core::draw_text(im, L + pw / 2 - core::text_width(title, 2) / 2, 8, title, 0, 0, 0, 2);
+  const Frame fr = draw_frame(im, L, R, T, B, xmin * 0.9, xmax, ymax, "PATH LENGTH (VOXEL STEPS)",
+                              "DEFORMATION (EQ. 1 COST)", title);
+  const auto px = [&](double v) { return fr.px(v); };
+  const auto py = [&](double v) { return fr.py(v); };
   // Pareto front polyline
   std::vector<const planners::PathClass*> front;
   for (const auto& c : sweep.classes)
@@ -99,6 +117,51 @@ Image plot_pareto(const planners::SweepResult& sweep, const std::string& title) 
     }
   }
   core::draw_text(im, W - R + 20, std::min(legend_y + 6, H - 20), "* = PARETO FRONT", 80, 80, 80);
+  return im;
+}
+
+Image plot_xy(const XYPlot& plot) {
+  const int W = 900, H = 600, L = 90, R = 250, T = 50, B = 70;
+  Image im(W, H);
+  double xmin = 1e300, xmax = 0, ymax = 0;
+  for (const auto& s : plot.series)
+    for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
+      xmin = std::min(xmin, s.x[i]);
+      xmax = std::max(xmax, s.x[i]);
+      ymax = std::max(ymax, s.y[i]);
+    }
+  if (xmin > xmax) xmin = 0;
+  const Frame fr = draw_frame(im, L, R, T, B, std::min(0.0, xmin), xmax, ymax, plot.x_label, plot.y_label, plot.title);
+  int legend_y = T;
+  for (const auto& s : plot.series) {
+    const std::uint8_t* c = s.colour.data();
+    for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
+      const int x = fr.px(s.x[i]), y = fr.py(s.y[i]);
+      if (s.line && i > 0 && std::isfinite(s.x[i - 1]) && std::isfinite(s.y[i - 1]))
+        line(im, fr.px(s.x[i - 1]), fr.py(s.y[i - 1]), x, y, c[0], c[1], c[2]);
+      if (s.marker == 1) disc(im, x, y, 4, c);
+      if (s.marker == 2) {  // hollow square
+        line(im, x - 5, y - 5, x + 5, y - 5, c[0], c[1], c[2]);
+        line(im, x + 5, y - 5, x + 5, y + 5, c[0], c[1], c[2]);
+        line(im, x + 5, y + 5, x - 5, y + 5, c[0], c[1], c[2]);
+        line(im, x - 5, y + 5, x - 5, y - 5, c[0], c[1], c[2]);
+      }
+    }
+    if (s.label.empty() || legend_y > H - B - 10) continue;
+    const int lx = W - R + 20;
+    if (s.line) line(im, lx - 8, legend_y + 3, lx + 8, legend_y + 3, c[0], c[1], c[2]);
+    if (s.marker == 1) disc(im, lx, legend_y + 3, 4, c);
+    if (s.marker == 2) {
+      line(im, lx - 4, legend_y - 1, lx + 4, legend_y - 1, c[0], c[1], c[2]);
+      line(im, lx + 4, legend_y - 1, lx + 4, legend_y + 7, c[0], c[1], c[2]);
+      line(im, lx + 4, legend_y + 7, lx - 4, legend_y + 7, c[0], c[1], c[2]);
+      line(im, lx - 4, legend_y + 7, lx - 4, legend_y - 1, c[0], c[1], c[2]);
+    }
+    core::draw_text(im, lx + 14, legend_y, s.label, 0, 0, 0);
+    legend_y += 16;
+  }
   return im;
 }
 

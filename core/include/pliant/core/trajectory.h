@@ -1,6 +1,7 @@
 // trajectory.h — the trajectory/result file (JSON, docs/formats.md) and path measures.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,15 @@ struct PathTotals {
 };
 PathTotals compute_totals(const std::vector<Waypoint>& waypoints, double robot_radius);
 
+/// @brief Calibrated cost of a trajectory (`pliant plan --calibration`): planned Eq. 1 cost in m³.
+struct TrajectoryCalibration {
+  std::string source;                    ///< the calibration file, or "scenario calibration.scale"
+  std::string method;                    ///< ratio_mean | totals_least_squares | per_material | manual
+  double scale = 0.0;                    ///< m³ per Eq. 1 cost unit (per_material: the totals least-squares scale)
+  std::vector<double> waypoint_cost_m3;  ///< per waypoint (NaN where the cost is not finite)
+  double total_m3 = 0.0;                 ///< Σ waypoint_cost_m3: calibrated totals.deformation
+};
+
 /// @brief Everything written to a trajectory file.
 struct TrajectoryFile {
   std::string planner;
@@ -34,6 +44,7 @@ struct TrajectoryFile {
   std::map<std::string, double> stats;
   std::vector<Waypoint> waypoints;
   PathTotals totals;
+  std::optional<TrajectoryCalibration> calibration;  ///< present when planned with a calibration
 };
 
 std::string trajectory_to_json(const TrajectoryFile& t);
