@@ -84,7 +84,7 @@ TEST(Pipeline, EndToEndFilesAgree) {
   ASSERT_EQ(run(kScene + " -o " + dir.string() + " --variants all --p 0:1:0.05 -q"), "");
   for (const char* f :
        {"results.json", "results.csv", "summary.md", "calibration_foam.yaml", "calibration_softer_foam.yaml",
-        "calibration_foam_totals.png", "calibration_softer_foam_trajectory.png"})
+        "calibration_foam_scatter.png", "calibration_softer_foam_trajectory.png"})
     EXPECT_TRUE(fs::is_regular_file(dir / f)) << f;
   const auto rows = read_csv(dir / "results.csv");
   ASSERT_EQ(rows.size(), 8u) << "4 path classes in each of the 2 variants";

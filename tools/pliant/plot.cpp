@@ -1,11 +1,9 @@
-// plot.cpp — draws the length/deformation scatter of a sweep with the Pareto front and class labels,
-// and the calibration plots (totals scatter with the fit line, one trajectory along its waypoints).
+// plot.cpp — draws the length/deformation scatter of a sweep with the Pareto front and class labels.
 #include "plot.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <set>
 
 namespace pliant::tools {
 
@@ -41,45 +39,47 @@ void axis(double maxv, double& top, double& step) {
   step = (m <= 1 ? 1 : m <= 2 ? 2 : m <= 5 ? 5 : 10) * mag;
   top = std::ceil(maxv / step) * step;
 }
-/// Plot area with linear axes from 0 (x from `x0`) to "nice" maxima, grid lines, ticks and labels.
+
+/// Plot area with "nice" axes: grid lines, tick labels, axis labels and a title.
 struct Frame {
-  int W = 900, H = 600, L = 90, R = 60, T = 50, B = 70;
-  double x0 = 0, xtop = 1, xstep = 1, ytop = 1, ystep = 1;
-  int px(double v) const { return L + int(std::lround((v - x0) / (xtop - x0) * (W - L - R))); }
-  int py(double v) const { return T + (H - T - B) - int(std::lround(v / ytop * (H - T - B))); }
-  Image draw(double xmax, double ymax, const std::string& xlabel, const std::string& ylabel, const std::string& title) {
-    axis(xmax, xtop, xstep);
-    axis(ymax, ytop, ystep);
-    Image im(W, H);
-    for (double v = x0; v <= xtop + 1e-9 * xtop; v += xstep) {
-      line(im, px(v), T, px(v), H - B, 230, 230, 230);
-      core::draw_text(im, px(v) - core::text_width(num(v)) / 2, H - B + 8, num(v), 0, 0, 0);
-    }
-    for (double v = 0; v <= ytop + 1e-9 * ytop; v += ystep) {
-      line(im, L, py(v), W - R, py(v), 230, 230, 230);
-      core::draw_text(im, L - 8 - core::text_width(num(v)), py(v) - 3, num(v), 0, 0, 0);
-    }
-    line(im, L, H - B, W - R, H - B, 0, 0, 0);
-    line(im, L, T, L, H - B, 0, 0, 0);
-    core::draw_text(im, L + (W - L - R) / 2 - core::text_width(xlabel) / 2, H - 30, xlabel, 0, 0, 0);
-    core::draw_text(im, L - 40, T - 16, ylabel, 0, 0, 0);
-    core::draw_text(im, W / 2 - core::text_width(title, 2) / 2, 8, title, 0, 0, 0, 2);
-    return im;
-  }
+  int left = 0, top = 0, width = 0, height = 0;
+  double xbot = 0, xtop = 1, ybot = 0, ytop = 1;
+  int px(double v) const { return left + int(std::lround((v - xbot) / (xtop - xbot) * width)); }
+  int py(double v) const { return top + height - int(std::lround((v - ybot) / (ytop - ybot) * height)); }
 };
-void ring(Image& im, int cx, int cy, int rad, const std::uint8_t* c) {
-  for (int y = -rad; y <= rad; ++y)
-    for (int x = -rad; x <= rad; ++x)
-      if (x * x + y * y <= rad * rad && x * x + y * y >= (rad - 2) * (rad - 2))
-        im.set(cx + x, cy + y, c[0], c[1], c[2]);
+
+Frame draw_frame(Image& im, int left, int right, int top, int bottom, double xbot, double xmax, double ymax,
+                 const std::string& x_label, const std::string& y_label, const std::string& title) {
+  Frame f;
+  f.left = left;
+  f.top = top;
+  f.width = im.width - left - right;
+  f.height = im.height - top - bottom;
+  double xstep, ystep;
+  axis(xmax, f.xtop, xstep);
+  axis(ymax, f.ytop, ystep);
+  f.xbot = std::max(0.0, std::floor(xbot / xstep) * xstep);
+  for (double v = f.xbot; v <= f.xtop + 1e-9 * xstep; v += xstep) {
+    line(im, f.px(v), top, f.px(v), top + f.height, 230, 230, 230);
+    core::draw_text(im, f.px(v) - core::text_width(num(v)) / 2, top + f.height + 8, num(v), 0, 0, 0);
+  }
+  for (double v = 0; v <= f.ytop + 1e-9 * ystep; v += ystep) {
+    line(im, left, f.py(v), left + f.width, f.py(v), 230, 230, 230);
+    core::draw_text(im, left - 8 - core::text_width(num(v)), f.py(v) - 3, num(v), 0, 0, 0);
+  }
+  line(im, left, top + f.height, left + f.width, top + f.height, 0, 0, 0);
+  line(im, left, top, left, top + f.height, 0, 0, 0);
+  core::draw_text(im, left + f.width / 2 - core::text_width(x_label) / 2, im.height - 30, x_label, 0, 0, 0);
+  core::draw_text(im, std::max(4, left - 60), top - 16, y_label, 0, 0, 0);
+  core::draw_text(im, left + f.width / 2 - core::text_width(title, 2) / 2, 8, title, 0, 0, 0, 2);
+  return f;
 }
-constexpr double kCm3 = 1e6;  // m³ → cm³ on the calibration axes
+
 }  // namespace
 
 Image plot_pareto(const planners::SweepResult& sweep, const std::string& title) {
   const int W = 900, H = 600, L = 90, R = 330, T = 50, B = 70;
   Image im(W, H);
-  const int pw = W - L - R, ph = H - T - B;
   double xmax = 1, ymax = 1, xmin = 1e300;
   for (const auto& c : sweep.classes) {
     xmax = std::max(xmax, c.length_steps);
@@ -87,27 +87,10 @@ Image plot_pareto(const planners::SweepResult& sweep, const std::string& title) 
     ymax = std::max(ymax, c.deformation);
   }
   if (sweep.classes.empty()) xmin = 0;
-  double xtop, xstep, ytop, ystep;
-  axis(xmax, xtop, xstep);
-  axis(ymax, ytop, ystep);
-  const double xbot = std::max(0.0, std::floor(xmin * 0.9 / xstep) * xstep);
-  const auto px = [&](double v) { return L + int(std::lround((v - xbot) / (xtop - xbot) * pw)); };
-  const auto py = [&](double v) { return T + ph - int(std::lround(v / ytop * ph)); };
-  // axes, grid and ticks
-  for (double v = xbot; v <= xtop + 1e-9; v += xstep) {
-    line(im, px(v), T, px(v), T + ph, 230, 230, 230);
-    core::draw_text(im, px(v) - core::text_width(num(v)) / 2, T + ph + 8, num(v), 0, 0, 0);
-  }
-  for (double v = 0; v <= ytop + 1e-9; v += ystep) {
-    line(im, L, py(v), L + pw, py(v), 230, 230, 230);
-    core::draw_text(im, L - 8 - core::text_width(num(v)), py(v) - 3, num(v), 0, 0, 0);
-  }
-  line(im, L, T + ph, L + pw, T + ph, 0, 0, 0);
-  line(im, L, T, L, T + ph, 0, 0, 0);
-  core::draw_text(im, L + pw / 2 - core::text_width("PATH LENGTH (VOXEL STEPS)") / 2, H - 30,
-                  "PATH LENGTH (VOXEL STEPS)", 0, 0, 0);
-  core::draw_text(im, L - 40, T - 16, "DEFORMATION (EQ. 1 COST)", 0, 0, 0);
-  core::draw_text(im, L + pw / 2 - core::text_width(title, 2) / 2, 8, title, 0, 0, 0, 2);
+  const Frame fr = draw_frame(im, L, R, T, B, xmin * 0.9, xmax, ymax, "PATH LENGTH (VOXEL STEPS)",
+                              "DEFORMATION (EQ. 1 COST)", title);
+  const auto px = [&](double v) { return fr.px(v); };
+  const auto py = [&](double v) { return fr.py(v); };
   // Pareto front polyline
   std::vector<const planners::PathClass*> front;
   for (const auto& c : sweep.classes)
@@ -137,66 +120,48 @@ Image plot_pareto(const planners::SweepResult& sweep, const std::string& title) 
   return im;
 }
 
-Image plot_calibration_totals(const std::vector<core::CalibrationSample>& samples,
-                              const core::CalibrationResult& calibration, const std::string& title) {
-  double xmax = 0, ymax = 0;
-  for (const auto& s : samples)
-    if (s.usable()) {
-      xmax = std::max(xmax, s.planned_total);
-      ymax = std::max(ymax, s.measured_total_m3 * kCm3);
+Image plot_xy(const XYPlot& plot) {
+  const int W = 900, H = 600, L = 90, R = 250, T = 50, B = 70;
+  Image im(W, H);
+  double xmin = 1e300, xmax = 0, ymax = 0;
+  for (const auto& s : plot.series)
+    for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
+      xmin = std::min(xmin, s.x[i]);
+      xmax = std::max(xmax, s.x[i]);
+      ymax = std::max(ymax, s.y[i]);
     }
-  const bool line_ok = std::isfinite(calibration.scale);
-  if (line_ok) ymax = std::max(ymax, calibration.scale * xmax * kCm3);
-  Frame f;
-  Image im = f.draw(xmax, ymax, "PLANNED COST (SUM OF EQ. 1 OVER WAYPOINTS)", "MEASURED VOLUME LOST (CM3)", title);
-  if (line_ok) {  // y = scale x, clipped to the frame
-    const double xend = std::min(f.xtop, calibration.scale > 0 ? f.ytop / (calibration.scale * kCm3) : f.xtop);
-    line(im, f.px(0), f.py(0), f.px(xend), f.py(calibration.scale * xend * kCm3), 120, 120, 120);
+  if (xmin > xmax) xmin = 0;
+  const Frame fr = draw_frame(im, L, R, T, B, std::min(0.0, xmin), xmax, ymax, plot.x_label, plot.y_label, plot.title);
+  int legend_y = T;
+  for (const auto& s : plot.series) {
+    const std::uint8_t* c = s.colour.data();
+    for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
+      const int x = fr.px(s.x[i]), y = fr.py(s.y[i]);
+      if (s.line && i > 0 && std::isfinite(s.x[i - 1]) && std::isfinite(s.y[i - 1]))
+        line(im, fr.px(s.x[i - 1]), fr.py(s.y[i - 1]), x, y, c[0], c[1], c[2]);
+      if (s.marker == 1) disc(im, x, y, 4, c);
+      if (s.marker == 2) {  // hollow square
+        line(im, x - 5, y - 5, x + 5, y - 5, c[0], c[1], c[2]);
+        line(im, x + 5, y - 5, x + 5, y + 5, c[0], c[1], c[2]);
+        line(im, x + 5, y + 5, x - 5, y + 5, c[0], c[1], c[2]);
+        line(im, x - 5, y + 5, x - 5, y - 5, c[0], c[1], c[2]);
+      }
+    }
+    if (s.label.empty() || legend_y > H - B - 10) continue;
+    const int lx = W - R + 20;
+    if (s.line) line(im, lx - 8, legend_y + 3, lx + 8, legend_y + 3, c[0], c[1], c[2]);
+    if (s.marker == 1) disc(im, lx, legend_y + 3, 4, c);
+    if (s.marker == 2) {
+      line(im, lx - 4, legend_y - 1, lx + 4, legend_y - 1, c[0], c[1], c[2]);
+      line(im, lx + 4, legend_y - 1, lx + 4, legend_y + 7, c[0], c[1], c[2]);
+      line(im, lx + 4, legend_y + 7, lx - 4, legend_y + 7, c[0], c[1], c[2]);
+      line(im, lx - 4, legend_y + 7, lx - 4, legend_y - 1, c[0], c[1], c[2]);
+    }
+    core::draw_text(im, lx + 14, legend_y, s.label, 0, 0, 0);
+    legend_y += 16;
   }
-  const std::set<std::string> held(calibration.heldout_ids.begin(), calibration.heldout_ids.end());
-  static const std::uint8_t train[3] = {31, 119, 180}, test[3] = {214, 39, 40};
-  for (const auto& s : samples) {
-    if (!s.usable()) continue;
-    const int x = f.px(s.planned_total), y = f.py(s.measured_total_m3 * kCm3);
-    if (held.count(s.id))
-      ring(im, x, y, 6, test);
-    else
-      disc(im, x, y, 4, train);
-  }
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "LINE: SCALE %.4g M3 PER COST UNIT", calibration.scale);
-  core::draw_text(im, f.L + 12, f.T + 6, buf, 80, 80, 80);
-  disc(im, f.L + 16, f.T + 24, 4, train);
-  core::draw_text(im, f.L + 26, f.T + 21, "TRAINING", 0, 0, 0);
-  ring(im, f.L + 16, f.T + 40, 6, test);
-  core::draw_text(im, f.L + 26, f.T + 37, "HELD OUT", 0, 0, 0);
-  return im;
-}
-
-Image plot_calibration_trajectory(const core::CalibrationSample& sample, const std::vector<double>& calibrated_m3,
-                                  const std::string& title) {
-  double ymax = 0;
-  const std::size_t n = std::min(sample.measured_m3.size(), calibrated_m3.size());
-  for (std::size_t i = 0; i < n; ++i) {
-    ymax = std::max(ymax, sample.measured_m3[i] * kCm3);
-    if (std::isfinite(calibrated_m3[i])) ymax = std::max(ymax, calibrated_m3[i] * kCm3);
-  }
-  Frame f;
-  const double last = sample.waypoint_index.empty() ? 1.0 : double(sample.waypoint_index.back());
-  Image im = f.draw(std::max(1.0, last), ymax, "WAYPOINT", "VOLUME LOST PER WAYPOINT (CM3)", title);
-  static const std::uint8_t measured[3] = {31, 119, 180}, planned[3] = {214, 39, 40};
-  for (std::size_t i = 1; i < n; ++i) {
-    const double xa = double(sample.waypoint_index[i - 1]), xb = double(sample.waypoint_index[i]);
-    line(im, f.px(xa), f.py(sample.measured_m3[i - 1] * kCm3), f.px(xb), f.py(sample.measured_m3[i] * kCm3),
-         measured[0], measured[1], measured[2]);
-    if (std::isfinite(calibrated_m3[i - 1]) && std::isfinite(calibrated_m3[i]))
-      line(im, f.px(xa), f.py(calibrated_m3[i - 1] * kCm3), f.px(xb), f.py(calibrated_m3[i] * kCm3), planned[0],
-           planned[1], planned[2]);
-  }
-  disc(im, f.L + 16, f.T + 9, 4, measured);
-  core::draw_text(im, f.L + 26, f.T + 6, "MEASURED (BULLET)", 0, 0, 0);
-  disc(im, f.L + 16, f.T + 25, 4, planned);
-  core::draw_text(im, f.L + 26, f.T + 22, "CALIBRATED PLANNED COST", 0, 0, 0);
   return im;
 }
 

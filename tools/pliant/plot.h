@@ -1,11 +1,12 @@
-// plot.h — PNG plots: a Pareto sweep (length vs deformation, path classes labelled) and calibration
-// plots (trajectory totals with the fit line; calibrated planned vs measured along a trajectory).
+// plot.h — PNG plots: a Pareto sweep (length vs deformation, path classes labelled) and general
+// x/y plots with points, lines and a legend (calibration scatter and per-waypoint plots).
 #pragma once
 
+#include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
-#include "pliant/core/calibration.h"
 #include "pliant/core/image.h"
 #include "pliant/planners/sweep.h"
 
@@ -13,14 +14,21 @@ namespace pliant::tools {
 
 core::Image plot_pareto(const planners::SweepResult& sweep, const std::string& title);
 
-/// @brief Scatter of the usable samples' totals, planned Eq. 1 cost (x) vs measured volume lost
-/// (y, cm³), the fitted line y = scale·x; held-out samples are drawn as rings, training ones as discs.
-core::Image plot_calibration_totals(const std::vector<core::CalibrationSample>& samples,
-                                    const core::CalibrationResult& calibration, const std::string& title);
+/// @brief One data series of an x/y plot.
+struct PlotSeries {
+  std::string label;  ///< legend text, empty = not in the legend
+  std::vector<double> x, y;
+  std::array<std::uint8_t, 3> colour{0, 0, 0};
+  bool line = false;  ///< join consecutive points
+  int marker = 1;     ///< 0 none, 1 filled disc, 2 hollow square
+};
 
-/// @brief One trajectory along its waypoints: calibrated planned cost (`calibrated_m3`, one per
-/// sample entry, e.g. from core::calibrated_waypoint_costs) and measured volume lost, both in cm³.
-core::Image plot_calibration_trajectory(const core::CalibrationSample& sample, const std::vector<double>& calibrated_m3,
-                                        const std::string& title);
+/// @brief An x/y plot; axes start at 0 (or the smallest x when it is negative).
+struct XYPlot {
+  std::string title, x_label, y_label;
+  std::vector<PlotSeries> series;
+};
+
+core::Image plot_xy(const XYPlot& plot);
 
 }  // namespace pliant::tools
