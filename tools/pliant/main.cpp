@@ -36,6 +36,33 @@ int main(int argc, char** argv) {
   auto* tl_opt = plan->add_option("--time-limit", time_limit, "seconds (default: the scenario's planner.time_limit)");
   plan->add_option("-o,--output", po.output, "trajectory JSON file to write");
   plan->add_option("--variant", po.variant, "apply one of the scenario's variants (material overrides)");
+  plan->add_option("--calibration", po.calibration,
+                   "calibration.yaml (pliant calibrate): report calibrated cost in m^3 (default: the scenario's "
+                   "calibration section)");
+
+  CalibrateOptions co;
+  double calib_time_limit = 0;
+  auto* calibrate =
+      app.add_subcommand("calibrate", "validate trajectories in Bullet and fit planned cost to measured volume loss");
+  calibrate->add_option("scenario", co.scenario, "scenario YAML file")->required();
+  calibrate->add_option("trajectories", co.trajectories, "trajectory files (default: plan seeds 1..--runs)");
+  calibrate->add_option("--planner", co.planner, "planner for the runs (default: the scenario's planner.name)");
+  calibrate->add_option("--planner-set", co.planner_sets, "planner parameter key=value (repeatable)");
+  auto* runs_opt = calibrate->add_option("--runs", co.runs, "planner runs, seeds 1..N (default 10)");
+  auto* ctl_opt = calibrate->add_option("--time-limit", calib_time_limit,
+                                        "seconds per planner run (default: the scenario's planner.time_limit)");
+  calibrate->add_option("--server", co.servers,
+                        "HOST:PORT of a pliant-validator serve (repeatable; default: replay in-process)");
+  calibrate->add_option("--holdout", co.holdout, "share of the samples held out to test the fit, [0, 1) (default 0.5)");
+  calibrate->add_option("--method", co.method,
+                        "scale applied: ratio_mean, totals_least_squares (default) or per_material");
+  calibrate->add_option("--variant", co.variant, "apply one of the scenario's variants");
+  calibrate->add_option("--set", co.sets, "validator setting key=value (repeatable; docs/protocol.md)");
+  calibrate->add_option("--jobs", co.jobs, "planners / replay processes at once (default: one per core)");
+  calibrate->add_option("-o,--output", co.output, "calibration.yaml to write")->required();
+  calibrate->add_option("--plot", co.plot, "PNG prefix: PREFIX_scatter.png and PREFIX_trajectory.png");
+  calibrate->add_option("--samples", co.samples, "write every sample (planned and measured per waypoint) as JSON");
+  calibrate->add_flag("-q,--quiet", co.quiet, "no progress bar");
 
   SweepOptions so;
   auto* sweep = app.add_subcommand("sweep", "run astar over many values of p; path classes and the Pareto front");
@@ -83,6 +110,24 @@ int main(int argc, char** argv) {
   validate->add_option("-o,--output", vo.output, "validation result JSON to write");
   validate->add_flag("-q,--quiet", vo.quiet, "no progress on stderr");
 
+  PipelineOptions plo;
+  auto* pipeline = app.add_subcommand("pipeline", "plan, validate in Bullet, calibrate and report (Table I) in one go");
+  pipeline->add_option("scenario", plo.scenario, "scenario YAML file")->required();
+  pipeline->add_option("-o,--output", plo.output, "output directory (created)")->required();
+  pipeline->add_option("--server", plo.servers,
+                       "HOST:PORT of a pliant-validator serve (repeatable; default: start one on a free port)");
+  pipeline->add_option("--variants", plo.variants, "all, or a comma list of the scenario's variants");
+  pipeline->add_option("--runs", plo.runs, "seeded runs per sampling planner, seeds 1..N (default 10)");
+  pipeline->add_option("--planners", plo.planners,
+                       "comma list of planners for seeded runs (default: astar path classes on astar scenarios, "
+                       "else trrt,gradient_trrt)");
+  pipeline->add_option("--p", plo.p_range, "p values of the astar sweep, FROM:TO:STEP or a list (default 0:1:0.01)");
+  pipeline->add_option("--holdout", plo.holdout, "share of trajectories held out of the fit, [0, 1) (default 0.5)");
+  pipeline->add_option("--set", plo.sets, "simulation setting key=value (repeatable; docs/protocol.md)");
+  pipeline->add_option("--workers", plo.workers, "replays at once on the local server (default 2)");
+  pipeline->add_option("--timeout", plo.timeout, "seconds per validation (default: the server's limit)");
+  pipeline->add_flag("-q,--quiet", plo.quiet, "no progress output");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -103,8 +148,14 @@ int main(int argc, char** argv) {
           return run_plan(po);
         }
         if (*planners) return run_planners();
+        if (*calibrate) {
+          co.runs_given = runs_opt->count() > 0;
+          if (*ctl_opt) co.time_limit = calib_time_limit;
+          return run_calibrate(co);
+        }
         if (*validate) return run_validate(vo);
         if (*sweep) return run_sweep(so);
+        if (*pipeline) return run_pipeline(plo);
         if (*bench_astar) return run_bench_astar(bo);
         if (*bench_sampling) return run_bench_sampling(sbo);
         return 0;
