@@ -447,10 +447,12 @@ CalibrationResult run_calibration(const CalibrationRequest& req) {
       r.excluded.push_back({s.id, s.status, s.reason});
     }
   }
-  if (usable.empty())
-    throw Error(format_error("samples", "",
-                             "no usable sample (" + std::to_string(req.samples.size()) + " given, " +
-                                 std::to_string(r.excluded.size()) + " failed or diverged)"));
+  if (usable.empty()) {
+    std::string why = "no usable sample (" + std::to_string(req.samples.size()) + " given, " +
+                      std::to_string(r.excluded.size()) + " failed or diverged";
+    if (!r.excluded.empty()) why += "; " + r.excluded[0].id + ": " + r.excluded[0].status + ": " + r.excluded[0].reason;
+    throw Error(format_error("samples", "", why + ")"));
+  }
   std::vector<std::string> ids;
   for (const auto* s : usable) ids.push_back(s->id);
   const std::vector<bool> held = holdout_split(ids, req.holdout_fraction);

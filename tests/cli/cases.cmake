@@ -67,3 +67,35 @@ pliant_cli_error(trrt_bad_param "trrt: gradient_step: unknown parameter"
   ARGS plan ${PROJECT_SOURCE_DIR}/configs/wall_6dof.yaml --planner trrt --set gradient_step=0.1)
 add_test(NAME cli.planners COMMAND pliant planners)
 set_tests_properties(cli.planners PROPERTIES PASS_REGULAR_EXPRESSION "direct .*\n +step +double")
+
+# calibration (pliant calibrate, pliant plan --calibration): bad input is one error line
+set(_calib ${PLIANT_TEST_DATA}/calibration)
+set(_press ${PROJECT_SOURCE_DIR}/configs/foam_press.yaml)
+pliant_cli_error(plan_calibration_other_scenario
+  "settings_mismatch\\.yaml:[0-9]+: scenario\\.sha256: calibration is for scenario 'calib_tiny' with hash [0-9a-f]+, but .*foam_press\\.yaml has hash"
+  ARGS plan ${_press} --calibration ${_calib}/settings_mismatch.yaml -o ${_work}/keep.json KEEP ${_work}/keep.json)
+pliant_cli_error(plan_calibration_settings
+  "settings_mismatch\\.yaml:[0-9]+: validator_settings\\.[a-z_]+: calibrated with [^,]+, the scenario's validator uses"
+  ARGS plan ${_bad}/calib_tiny.yaml -o ${_work}/keep.json KEEP ${_work}/keep.json)
+pliant_cli_error(plan_calibration_variant "scenario\\.variant: calibration is for variant ''"
+  ARGS plan ${_bad}/calib_tiny.yaml --variant soft)
+pliant_cli_error(calibration_unknown_key "unknown_key\\.yaml:38: fits\\.ratio_mean\\.bogus: unknown key"
+  ARGS plan ${_press} --calibration ${_calib}/unknown_key.yaml)
+pliant_cli_error(calibration_missing "nope\\.yaml: file not found" ARGS plan ${_press} --calibration ${_calib}/nope.yaml)
+pliant_cli_error(calibrate_holdout_range "--holdout: 1\\.0+: must be in \\[0, 1\\)"
+  ARGS calibrate ${_press} --holdout 1 -o ${_work}/keep.yaml KEEP ${_work}/keep.yaml)
+pliant_cli_error(calibrate_bad_method "--method: median: unknown calibration method 'median'"
+  ARGS calibrate ${_press} --method median -o ${_work}/keep.yaml)
+pliant_cli_error(calibrate_unknown_setting "validation: speeed: unknown setting"
+  ARGS calibrate ${_press} --set speeed=1 -o ${_work}/keep.yaml)
+pliant_cli_error(calibrate_runs_zero "--runs: 0: must be at least 1" ARGS calibrate ${_press} --runs 0 -o ${_work}/keep.yaml)
+pliant_cli_error(calibrate_output_dir "-o: .*no/dir/c\\.yaml: output directory does not exist"
+  ARGS calibrate ${_press} -o ${_work}/no/dir/c.yaml)
+pliant_cli_error(calibrate_trajectory_missing "nope\\.json: file not found" ARGS calibrate ${_press} ${_work}/nope.json -o ${_work}/keep.yaml)
+# every replay diverges (a divergence guard far below the towing speed): excluded, and with nothing left one error line
+pliant_cli_error(calibrate_all_diverged
+  "samples: no usable sample \\(1 given, 1 failed or diverged; direct-seed0001: diverged: .*divergence_speed 0\\.001"
+  ARGS calibrate ${_press} --planner direct --runs 1 --set divergence_speed=0.001 -q -o ${_work}/keep.yaml KEEP ${_work}/keep.yaml)
+# no server answers: every validation failed
+pliant_cli_error(calibrate_no_server "samples: no usable sample \\(1 given, 1 failed or diverged; direct-seed0001: failed: .*UNAVAILABLE"
+  ARGS calibrate ${_press} --planner direct --runs 1 --server 127.0.0.1:1 -q -o ${_work}/keep.yaml KEEP ${_work}/keep.yaml)

@@ -45,3 +45,9 @@ add_test(NAME validator_cli.validate_no_server
           "-DREGEX=pliant: error: server 127\\.0\\.0\\.1:1: UNAVAILABLE" -DWORKDIR=${_sim_work}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_error.cmake)
 set_tests_properties(validator_cli.validate_no_server PROPERTIES DEPENDS validator_cli.plan_free_space)
+
+# `pliant calibrate` refuses a trajectory planned in another scenario
+pliant_expect_error(validator_cli.calibrate_other_scenario pliant ${_sim_work}
+  "free_traj\\.json: scenario\\.sha256: trajectory was planned for another scenario \\('sim_free_space'"
+  ARGS calibrate ${PROJECT_SOURCE_DIR}/configs/foam_press.yaml ${_sim_work}/free_traj.json -o ${_sim_work}/keep_c.yaml)
+set_tests_properties(validator_cli.calibrate_other_scenario PROPERTIES DEPENDS validator_cli.plan_free_space)

@@ -227,12 +227,17 @@ int run_calibrate(const CalibrateOptions& o) {
   bar.on = !o.quiet && isatty(2);
 
   // 1. trajectories
+  // Every trajectory is validated as its JSON text reads back (a file's bytes, or a planned run written
+  // out), in-process as on a server, so both paths replay bit-identical waypoints.
   std::vector<core::TrajectoryFile> trajs;
-  std::vector<std::string> ids;
+  std::vector<std::string> ids, texts;
   if (!o.trajectories.empty()) {
     std::map<std::string, int> seen;
     for (const auto& path : o.trajectories) {
-      core::TrajectoryFile t = core::read_trajectory(path);
+      std::error_code missing;
+      if (!std::filesystem::is_regular_file(path, missing)) throw Error(path + ": file not found");
+      texts.push_back(core::read_file(path));
+      core::TrajectoryFile t = core::trajectory_from_json(texts.back(), path);
       if (t.scenario_sha256 != world->scenario_sha256)
         throw Error(format_error(path, "scenario.sha256",
                                  "trajectory was planned for another scenario ('" + t.scenario_name + "', " +
@@ -244,7 +249,11 @@ int run_calibrate(const CalibrateOptions& o) {
     }
   } else {
     trajs = plan_runs(scenario_abs, *world, name, params, o.runs, time_limit, jobs, build_s, bar);
-    for (const auto& t : trajs) ids.push_back(sample_id(name, t.seed));
+    for (auto& t : trajs) {
+      ids.push_back(sample_id(name, t.seed));
+      texts.push_back(core::trajectory_to_json(t));
+      t = core::trajectory_from_json(texts.back(), ids.back());
+    }
   }
 
   // 2. validation of the solved trajectories
@@ -277,7 +286,7 @@ int run_calibrate(const CalibrateOptions& o) {
       sim_validator::PoolJob j;
       j.id = ids[todo[k]];
       j.request.scenario_path = scenario_abs;
-      j.request.trajectory_json = core::trajectory_to_json(to_replay[k]);
+      j.request.trajectory_json = texts[todo[k]];
       j.request.variant = o.variant;
       j.request.settings = sets;
       pool_jobs.push_back(std::move(j));
@@ -290,10 +299,12 @@ int run_calibrate(const CalibrateOptions& o) {
     for (std::size_t k = 0; k < todo.size(); ++k) {
       const std::size_t i = todo[k];
       const auto& r = outcomes[k].result;
-      samples[i] = r.ok() ? core::make_sample(trajs[i], r.result_json, *world, labels, ids[i])
-                          : core::failed_sample(trajs[i], ids[i],
-                                                "server " + outcomes[k].server + ": " + r.code_name + ": " + r.error +
-                                                    " (" + std::to_string(outcomes[k].attempts) + " attempts)");
+      samples[i] = r.ok()
+                       ? core::make_sample(trajs[i], r.result_json, *world, labels, ids[i])
+                       : core::failed_sample(trajs[i], ids[i],
+                                             (outcomes[k].server.empty() ? "" : "server " + outcomes[k].server + ": ") +
+                                                 r.code_name + ": " + r.error + " (" +
+                                                 std::to_string(outcomes[k].attempts) + " attempts)");
     }
   }
 
@@ -324,12 +335,11 @@ int run_calibrate(const CalibrateOptions& o) {
   req.samples = samples;
   req.holdout_fraction = o.holdout;
   req.method = method;
-  for (const auto& s : samples)
-    if (!s.usable())
-      std::fprintf(stderr, "pliant: warning: sample %s excluded (%s): %s\n", s.id.c_str(), s.status.c_str(),
-                   s.reason.c_str());
-  file.result = core::run_calibration(req);
+  file.result = core::run_calibration(req);  // no usable sample: one error line naming the first excluded
   const core::CalibrationResult& r = file.result;
+  for (const auto& e : r.excluded)
+    std::fprintf(stderr, "pliant: warning: sample %s excluded (%s): %s\n", e.id.c_str(), e.status.c_str(),
+                 e.reason.c_str());
 
   core::write_text_file_atomic(o.output, core::calibration_to_yaml(file));
   if (!o.samples.empty()) core::write_text_file_atomic(o.samples, samples_json(file, samples).dump(2) + "\n");
