@@ -82,12 +82,24 @@ std::vector<LocalReplayOutcome> replay_in_children(const core::World& world,
     ++done;
     if (progress) progress(done, trajectories.size());
   };
+  const auto fail = [&](const std::string& what) {  // stop the children still running, then report
+    for (auto& r : running) {
+      ::kill(r.pid, SIGKILL);
+      ::waitpid(r.pid, nullptr, 0);
+      ::close(r.fd);
+    }
+    throw core::Error(what + ": " + std::strerror(errno));
+  };
   while (done < trajectories.size()) {
     while (running.size() < jobs && next < trajectories.size()) {
       int fds[2];
-      if (::pipe(fds) != 0) throw core::Error(std::string("cannot create a pipe: ") + std::strerror(errno));
+      if (::pipe(fds) != 0) fail("cannot create a pipe");
       const pid_t pid = ::fork();
-      if (pid < 0) throw core::Error(std::string("cannot fork a replay process: ") + std::strerror(errno));
+      if (pid < 0) {
+        ::close(fds[0]);
+        ::close(fds[1]);
+        fail("cannot fork a replay process");
+      }
       if (pid == 0) {
         ::close(fds[0]);
         for (const auto& r : running) ::close(r.fd);
@@ -101,7 +113,7 @@ std::vector<LocalReplayOutcome> replay_in_children(const core::World& world,
     for (const auto& r : running) polls.push_back({r.fd, POLLIN, 0});
     if (::poll(polls.data(), polls.size(), -1) < 0) {
       if (errno == EINTR) continue;
-      throw core::Error(std::string("poll: ") + std::strerror(errno));
+      fail("poll");
     }
     for (std::size_t i = polls.size(); i-- > 0;) {
       if (!(polls[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;
