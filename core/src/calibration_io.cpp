@@ -322,15 +322,17 @@ void check_calibration(const CalibrationFile& file, const std::string& path, con
     throw Error(format_error(
         where("scenario.variant"), "scenario.variant",
         "calibration is for variant '" + file.scenario_variant + "', planning uses '" + target.variant + "'"));
+  // a differing value first (the likelier cause), then a setting only one side has
   for (const auto& [key, value] : target.validator_settings) {
     auto it = file.validator_settings.find(key);
-    if (it == file.validator_settings.end())
-      throw Error(format_error(where("validator_settings"), "validator_settings." + key,
-                               "missing in the calibration; the scenario's validator uses " + value));
-    if (it->second != value)
+    if (it != file.validator_settings.end() && it->second != value)
       throw Error(format_error(where("validator_settings." + key), "validator_settings." + key,
                                "calibrated with " + it->second + ", the scenario's validator uses " + value));
   }
+  for (const auto& [key, value] : target.validator_settings)
+    if (!file.validator_settings.count(key))
+      throw Error(format_error(where("validator_settings"), "validator_settings." + key,
+                               "missing in the calibration; the scenario's validator uses " + value));
   for (const auto& [key, value] : file.validator_settings)
     if (!target.validator_settings.count(key))
       throw Error(format_error(where("validator_settings." + key), "validator_settings." + key,
