@@ -1,6 +1,7 @@
 # tools/ — the `pliant` command line (pliant::tools is the executable target `pliant`).
 add_executable(pliant pliant/main.cpp pliant/commands.cpp pliant/plot.cpp pliant/bench.cpp pliant/validate.cpp
-  pliant/calibrate.cpp pliant/local_replay.cpp pliant/pipeline.cpp pliant/pipeline_report.cpp)
+  pliant/calibrate.cpp pliant/calibration_plots.cpp pliant/local_replay.cpp pliant/pipeline.cpp
+  pliant/pipeline_report.cpp)
 add_executable(pliant::tools ALIAS pliant)
 target_compile_options(pliant PRIVATE ${PLIANT_WARNINGS})
 target_compile_definitions(pliant PRIVATE PLIANT_VERSION="${PROJECT_VERSION}"
