@@ -63,6 +63,9 @@ AStarPlanner::AStarPlanner() : Planner("astar") {
   params_.declare_double("p", &p_, 0.5, 0.0, 1.0,
                          "weight of deformation vs length: f = (1-p)(g+h) + p*deform (Algorithm 1)");
   params_.declare_int("connectivity", &connectivity_, 26, 6, 26, "lattice neighbours: 6 or 26");
+  params_.declare_int("swept_moves", &swept_moves_, 1, 0, 1,
+                      "1: a diagonal move needs every state it sweeps past to be feasible and no costlier than its "
+                      "end (no corner cutting); 0: plain lattice moves");
   params_.declare_int("max_expansions", &max_expansions_, 0, 0, 1LL << 40,
                       "stop after this many expansions; 0 = no limit");
 }
@@ -120,6 +123,7 @@ PlanResult AStarPlanner::solve(const PlanRequest& req) {
   struct Nb {
     int dx, dy, dz;
     double len;
+    std::vector<Eigen::Vector3i> swept;  ///< the other corners of the move's unit box
   };
   std::vector<Nb> nbs;
   for (int dz = -1; dz <= 1; ++dz)
@@ -127,7 +131,15 @@ PlanResult AStarPlanner::solve(const PlanRequest& req) {
       for (int dx = -1; dx <= 1; ++dx) {
         const int m = std::abs(dx) + std::abs(dy) + std::abs(dz);
         if (m == 0 || (connectivity_ == 6 && m != 1)) continue;
-        nbs.push_back({dx, dy, dz, std::sqrt(double(m))});
+        Nb nb{dx, dy, dz, std::sqrt(double(m)), {}};
+        if (swept_moves_ && m > 1)
+          for (int c = 1; c < 7; ++c) {
+            const Eigen::Vector3i k((c & 1) * dx, ((c >> 1) & 1) * dy, ((c >> 2) & 1) * dz);
+            if (k != Eigen::Vector3i(dx, dy, dz) && k != Eigen::Vector3i::Zero() &&
+                std::find(nb.swept.begin(), nb.swept.end(), k) == nb.swept.end())
+              nb.swept.push_back(k);
+          }
+        nbs.push_back(nb);
       }
 
   const double p = p_, q = 1.0 - p_;
@@ -165,6 +177,16 @@ PlanResult AStarPlanner::solve(const PlanRequest& req) {
       if (closed[v]) continue;
       const float c = costs->cost(v, &evaluated);
       if (!cost_feasible(c)) continue;  // NaN / forbidden states are pruned
+      bool sweep_ok = true;
+      for (const Eigen::Vector3i& k : nb.swept) {
+        const Eigen::Vector3i wi = ui + k;
+        const float cw = L.contains_index(wi) ? costs->cost(L.linear(wi), &evaluated) : c;
+        if (!cost_feasible(cw) || cw > c + 1e-5f * std::max(1.0f, c)) {  // ties within float rounding pass
+          sweep_ok = false;
+          break;
+        }
+      }
+      if (!sweep_ok) continue;
       const double g = gval[u] + q * nb.len + p * double(c);
       if (g < gval[v]) {
         gval[v] = g;

@@ -49,7 +49,10 @@ Pose node_pose(const Eigen::Vector3i& ijk) {
 }
 
 /// Exhaustive Dijkstra with costs from Eq. 1 in double precision (CostField::evaluate_reference).
-double dijkstra_optimum(const World& w, const Eigen::Vector3i& s, const Eigen::Vector3i& g, double p, int conn) {
+/// With `swept`, a diagonal move is allowed only when every other corner of its unit box is feasible
+/// and costs no more than the end state (the planner's swept_moves rule).
+double dijkstra_optimum(const World& w, const Eigen::Vector3i& s, const Eigen::Vector3i& g, double p, int conn,
+                        bool swept) {
   const GridSpec& L = w.grid->spec();
   const std::size_t n = L.size();
   std::vector<double> cost(n), dist(n, INFINITY);
@@ -74,6 +77,16 @@ double dijkstra_optimum(const World& w, const Eigen::Vector3i& s, const Eigen::V
           if (!L.contains_index(vi)) continue;
           const std::size_t v = L.linear(vi);
           if (!std::isfinite(cost[v])) continue;
+          bool ok = true;
+          for (int a = 0; a <= 1 && swept && m > 1; ++a)
+            for (int b = 0; b <= 1; ++b)
+              for (int c = 0; c <= 1; ++c) {
+                const Eigen::Vector3i wi = ui + Eigen::Vector3i(a * dx, b * dy, c * dz);
+                if (wi == ui || wi == vi || !L.contains_index(wi)) continue;
+                const double cw = cost[L.linear(wi)];
+                if (!std::isfinite(cw) || cw > cost[v] + 1e-5 * std::max(1.0, cost[v])) ok = false;
+              }
+          if (!ok) continue;
           const double nd = d + (1 - p) * std::sqrt(double(m)) + p * cost[v];
           if (nd < dist[v]) {
             dist[v] = nd;
@@ -106,39 +119,42 @@ TEST_P(AStarOptimality, MatchesExhaustiveDijkstra) {
     std::uniform_int_distribution<int> ux(1, 6), uz(1, 4);
     const Eigen::Vector3i s(ux(rng), ux(rng), uz(rng)), g(ux(rng), ux(rng), uz(rng));
     for (int conn : {6, 26})
-      for (double p : {0.0, 0.01, 0.3, 0.7, 1.0}) {
-        planners::AStarPlanner a;
-        a.params().set("p", std::to_string(p));
-        a.params().set("connectivity", std::to_string(conn));
-        PlanRequest req;
-        req.world = w.get();
-        req.start = node_pose(s);
-        req.goal = node_pose(g);
-        const PlanResult r = a.solve(req);
-        const double best = dijkstra_optimum(*w, s, g, p, conn);
-        SCOPED_TRACE("seed " + std::to_string(seed) + " p " + std::to_string(p) + " conn " + std::to_string(conn));
-        if (std::isnan(best)) {
-          EXPECT_TRUE(r.status == PlanStatus::InvalidStart || r.status == PlanStatus::InvalidGoal);
-        } else if (std::isinf(best)) {
-          EXPECT_EQ(r.status, PlanStatus::NoPath);
-          ++unsolved;
-        } else {
-          ASSERT_EQ(r.status, PlanStatus::Solved) << r.message;
-          ++solved;
-          EXPECT_NEAR(objective_of(*w, r.waypoints, p), best, 1e-5 * std::max(1.0, best));
-          EXPECT_NEAR(r.stats.at("objective"), best, 1e-5 * std::max(1.0, best));
-          EXPECT_EQ((r.waypoints.front().pose.position - req.start.position).norm(), 0.0);
-          EXPECT_EQ((r.waypoints.back().pose.position - req.goal.position).norm(), 0.0);
-          // every step is a lattice neighbour
-          for (std::size_t i = 1; i < r.waypoints.size(); ++i) {
-            const Eigen::Vector3d d = (r.waypoints[i].pose.position - r.waypoints[i - 1].pose.position) / 0.01;
-            EXPECT_LE(d.cwiseAbs().maxCoeff(), 1.0 + 1e-9);
-            if (conn == 6) {
-              EXPECT_NEAR(d.cwiseAbs().sum(), 1.0, 1e-9);
+      for (int swept = 0; swept <= (conn == 26 ? 1 : 0); ++swept)
+        for (double p : {0.0, 0.01, 0.3, 0.7, 1.0}) {
+          planners::AStarPlanner a;
+          a.params().set("p", std::to_string(p));
+          a.params().set("connectivity", std::to_string(conn));
+          a.params().set("swept_moves", std::to_string(swept));
+          PlanRequest req;
+          req.world = w.get();
+          req.start = node_pose(s);
+          req.goal = node_pose(g);
+          const PlanResult r = a.solve(req);
+          const double best = dijkstra_optimum(*w, s, g, p, conn, swept == 1);
+          SCOPED_TRACE("seed " + std::to_string(seed) + " p " + std::to_string(p) + " conn " + std::to_string(conn) +
+                       " swept " + std::to_string(swept));
+          if (std::isnan(best)) {
+            EXPECT_TRUE(r.status == PlanStatus::InvalidStart || r.status == PlanStatus::InvalidGoal);
+          } else if (std::isinf(best)) {
+            EXPECT_EQ(r.status, PlanStatus::NoPath);
+            ++unsolved;
+          } else {
+            ASSERT_EQ(r.status, PlanStatus::Solved) << r.message;
+            ++solved;
+            EXPECT_NEAR(objective_of(*w, r.waypoints, p), best, 1e-5 * std::max(1.0, best));
+            EXPECT_NEAR(r.stats.at("objective"), best, 1e-5 * std::max(1.0, best));
+            EXPECT_EQ((r.waypoints.front().pose.position - req.start.position).norm(), 0.0);
+            EXPECT_EQ((r.waypoints.back().pose.position - req.goal.position).norm(), 0.0);
+            // every step is a lattice neighbour
+            for (std::size_t i = 1; i < r.waypoints.size(); ++i) {
+              const Eigen::Vector3d d = (r.waypoints[i].pose.position - r.waypoints[i - 1].pose.position) / 0.01;
+              EXPECT_LE(d.cwiseAbs().maxCoeff(), 1.0 + 1e-9);
+              if (conn == 6) {
+                EXPECT_NEAR(d.cwiseAbs().sum(), 1.0, 1e-9);
+              }
             }
           }
         }
-      }
   }
   EXPECT_GT(solved, 50);
   (void)unsolved;

@@ -44,7 +44,11 @@ class LatticeCosts {
   bool complete_ = false;
 };
 
-/// @brief Algorithm 1. Parameters: p, connectivity, max_expansions.
+/// @brief Algorithm 1. Parameters: p, connectivity, swept_moves, max_expansions.
+/// With swept_moves (default), a diagonal move is taken only when every lattice state it sweeps past
+/// (the other corners of its unit box) is feasible and costs no more than its end state: the robot's
+/// voxels then never cut across the corner of an occupied voxel on a move the path charges nothing
+/// for (docs/planners.md, docs/protocol.md "Contact convention").
 class AStarPlanner : public core::Planner {
  public:
   AStarPlanner();
@@ -55,6 +59,7 @@ class AStarPlanner : public core::Planner {
  private:
   double p_ = 0.5;
   long long connectivity_ = 26;
+  long long swept_moves_ = 1;
   long long max_expansions_ = 0;
   std::shared_ptr<LatticeCosts> shared_;
 };
