@@ -42,6 +42,7 @@ std::string result_to_json(const ReplayResult& r) {
                 {"anchored_nodes", r.robot_anchored_nodes},
                 {"rest_volume_m3", r.robot_rest_volume_m3}};
   j["density"] = r.density;
+  j["mass_damping"] = r.mass_damping;
   j["environment"] = {{"soft_bodies", r.env_soft_bodies},
                       {"rigid_bodies", r.env_rigid_bodies},
                       {"tets", r.env_tets},

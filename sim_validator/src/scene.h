@@ -58,7 +58,8 @@ class Scene {
   const core::World& world_;
   const ReplayConfig& cfg_;
   double res_ = 0.0;
-  double inset_ = 0.0;  ///< rigid shapes are inset by this much (the soft collision margin)
+  double inset_ = 0.0;           ///< rigid shapes are inset by this much (the soft collision margin)
+  double velocity_decay_ = 1.0;  ///< per step factor exp(−mass_damping·Δt) on free node velocities
   BulletWorld bullet_;
   std::vector<std::pair<btCollisionShape*, btTransform>> rigid_shapes_;  ///< static environment shapes
   SoftBody* robot_soft_ = nullptr;

@@ -165,6 +165,19 @@ Scene::Scene(const core::World& world, const ReplayConfig& cfg, const Schedule& 
   info.density = scaled_density(cfg, res_);
   build_environment(schedule, info);
   build_robot(info);
+  // dynamic relaxation: critical damping of the lowest mode, ω₀ ≈ π c / L
+  double extent = 0.0;
+  for (const auto& sp : bullet_.soft()) {
+    Eigen::AlignedBox3d box;
+    for (const auto& n : sp->mesh.nodes) box.extend(n);
+    extent = std::max(extent, box.sizes().maxCoeff());
+  }
+  if (extent > 0.0 && cfg.damping_ratio > 0.0) {
+    const double e = cfg.young_modulus, nu = cfg.poisson_ratio;
+    const double c = std::sqrt(e * (1.0 - nu) / ((1.0 + nu) * (1.0 - 2.0 * nu)) / info.density);
+    info.mass_damping = 2.0 * cfg.damping_ratio * M_PI * c / extent;
+    velocity_decay_ = std::exp(-info.mass_damping * cfg.time_step);
+  }
 }
 
 btCollisionShape* Scene::make_shape(const core::Shape& s, double inset) {

@@ -32,6 +32,10 @@ bool Scene::step(const Eigen::Isometry3d& pose, std::string& why) {
   robot_body_->setWorldTransform(bt(pose * robot_offset_));
   pose_ = pose;
   bullet_.step(cfg_.time_step);
+  if (velocity_decay_ < 1.0)
+    for (const auto& sp : bullet_.soft())
+      for (int i = 0; i < sp->body->m_nodes.size(); ++i)
+        if (sp->body->m_nodes[i].m_im > 0) sp->body->m_nodes[i].m_v *= btScalar(velocity_decay_);
   snap_anchors();
   if (cfg_.tearing && bullet_.fem()) tear();
   return check(why);

@@ -50,11 +50,14 @@ const std::vector<Field>& fields() {
       {"angular_speed", "rad/s", "rotation speed limit; 0 = speed / robot radius", 0, 1e3, &C::angular_speed},
       {"density", "kg/m^3", "soft-body density; 0 = automatic mass scaling (lightest stable)", 0, 1e7, &C::density},
       {"damping", "", "Neo-Hookean (Rayleigh) damping coefficient", 0, 10, &C::damping},
+      {"damping_ratio", "", "mass-proportional damping, fraction of critical for the lowest mode (0 = off)", 0, 10,
+       &C::damping_ratio},
       {"friction", "", "soft-body dynamic friction", 0, 1, &C::friction},
       {"margin", "voxels", "soft collision margin", 1e-3, 2, &C::margin},
       {"rigid_inset", "", "inset rigid shapes by the collision margin (contact at the planner's surfaces)", 0, 0,
        &C::rigid_inset},
-      {"tearing", "", "tets past the tear limits leave the mesh; their rest volume counts as lost", 0, 0, &C::tearing},
+      {"tearing", "", "tets stretched past tear_stretch leave the mesh; their rest volume counts as lost", 0, 0,
+       &C::tearing},
       {"tear_stretch", "", "largest principal stretch above which a tet tears (foam elongation at break)", 1.01, 100,
        &C::tear_stretch},
       {"active_margin", "voxels", "simulate soft voxels within this distance of the swept robot; 0 = all", 0, 1e4,
@@ -167,9 +170,9 @@ const std::vector<SettingInfo>& setting_table() {
       s.doc = f.doc;
       s.default_value = detail::text_of(f, defaults);
       if (s.type == "choice")
-        s.range = "fem|classic";
+        s.range = "fem or classic";
       else if (s.type == "bool")
-        s.range = "true|false";
+        s.range = "true or false";
       else
         s.range = "[" + detail::shortest(f.lo) + ", " + detail::shortest(f.hi) + "]";
       out.push_back(s);

@@ -1,6 +1,7 @@
 // main.cpp — the `pliant-validator` program: `replay` (one shot) and `serve` (gRPC service).
 // CLI11 is compiled in this translation unit only. Every failure prints one line
 // "pliant-validator: error: ..." and exits non-zero (1 bad input, 2 bad command line, 3 not ok).
+// `settings` prints the setting table that docs/protocol.md carries (a ctest keeps them equal).
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <string>
@@ -35,6 +36,11 @@ int main(int argc, char** argv) {
   srv->add_option("--max-request-seconds", so.max_request_seconds, "wall-time limit per request (default 600)");
   srv->add_option("--drain-seconds", so.drain_seconds, "on SIGTERM, time given to running requests (default 30)");
 
+  auto* settings =
+      app.add_subcommand("settings", "print the simulation settings (name, type, range, default, meaning)");
+  bool markdown = false;
+  settings->add_flag("--markdown", markdown, "as the Markdown table of docs/protocol.md");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -47,6 +53,7 @@ int main(int argc, char** argv) {
   return pliant::core::run_reporting_errors("pliant-validator", [&]() -> int {
     if (*rep) return run_replay(ro);
     if (*srv) return run_serve(so);
+    if (*settings) return print_settings(markdown);
     return 0;
   });
 }

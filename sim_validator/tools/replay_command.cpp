@@ -8,8 +8,8 @@
 #include <filesystem>
 
 #include "pliant/core/error.h"
-#include "pliant/core/text.h"
 #include "pliant/core/scenario.h"
+#include "pliant/core/text.h"
 #include "pliant/core/trajectory.h"
 #include "pliant/sim_validator/replay.h"
 
@@ -58,6 +58,20 @@ int run_replay(const ReplayOptions& o) {
   if (r.status != ReplayStatus::Ok) {
     std::fprintf(stderr, "pliant-validator: error: %s\n", r.message.c_str());
     return 3;
+  }
+  return 0;
+}
+
+int print_settings(bool markdown) {
+  if (markdown) {
+    std::printf("| key | type | range | unit | default | meaning |\n|---|---|---|---|---|---|\n");
+    for (const SettingInfo& s : setting_table())
+      std::printf("| `%s` | %s | %s | %s | %s | %s |\n", s.name.c_str(), s.type.c_str(), s.range.c_str(),
+                  s.unit.c_str(), s.default_value.c_str(), s.doc.c_str());
+  } else {
+    for (const SettingInfo& s : setting_table())
+      std::printf("%-20s %-8s %-18s %-8s %-22s %s\n", s.name.c_str(), s.type.c_str(), s.range.c_str(), s.unit.c_str(),
+                  s.default_value.c_str(), s.doc.c_str());
   }
   return 0;
 }

@@ -20,5 +20,7 @@ struct ReplayOptions {
 /// @brief Run the replay; returns the exit status (0 ok, 3 diverged or cancelled).
 /// @throws core::Error for bad input (printed by main as one line).
 int run_replay(const ReplayOptions& o);
+/// @brief Print the setting table (plain or as Markdown).
+int print_settings(bool markdown);
 
 }  // namespace pliant::sim_validator::tools

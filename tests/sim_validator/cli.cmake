@@ -51,3 +51,8 @@ pliant_expect_error(validator_cli.calibrate_other_scenario pliant ${_sim_work}
   "free_traj\\.json: scenario\\.sha256: trajectory was planned for another scenario \\('sim_free_space'"
   ARGS calibrate ${PROJECT_SOURCE_DIR}/configs/foam_press.yaml ${_sim_work}/free_traj.json -o ${_sim_work}/keep_c.yaml)
 set_tests_properties(validator_cli.calibrate_other_scenario PROPERTIES DEPENDS validator_cli.plan_free_space)
+
+# the settings table in docs/protocol.md is the one the validator prints
+add_test(NAME validator_cli.settings_table_in_docs
+  COMMAND ${CMAKE_COMMAND} -DVALIDATOR=$<TARGET_FILE:pliant-validator> -DDOC=${PROJECT_SOURCE_DIR}/docs/protocol.md
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/sim_validator/settings_doc.cmake)

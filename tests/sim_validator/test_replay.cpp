@@ -149,8 +149,12 @@ TEST(Replay, SoftRobotInFoam) {
   EXPECT_GT(r.robot_anchored_nodes, 0u);
   EXPECT_GT(r.totals.max_env_volume_lost_m3, 0.01 * r.env_rest_volume_m3);
   EXPECT_GT(r.totals.max_robot_volume_lost_m3, 0.01 * r.robot_rest_volume_m3);
-  EXPECT_LT(r.residual.robot_volume_lost_ratio, 0.01);
-  EXPECT_LT(r.residual.env_volume_lost_ratio, 0.01);
+  // held at the deepest press, the soft shell is crushed between the core and the foam and a few
+  // tets pass tear_stretch; everything that did not tear recovers, and the torn part stays small
+  const ResidualMeasure& res = r.residual;
+  EXPECT_LT((res.robot_volume_lost_m3 - res.robot_volume_torn_m3) / r.robot_rest_volume_m3, 0.01);
+  EXPECT_LT((res.env_volume_lost_m3 - res.env_volume_torn_m3) / r.env_rest_volume_m3, 0.01);
+  EXPECT_LT(res.robot_volume_torn_m3 + res.env_volume_torn_m3, 0.05 * r.robot_rest_volume_m3);
 }
 
 TEST(Replay, DivergenceIsAStatus) {
@@ -319,4 +323,43 @@ TEST(Replay, ScenarioValidationSectionCarriesEverySetting) {
   std::string unknown = yaml;
   unknown.replace(pos, 25, "validation: {dampning: 0.1}");
   EXPECT_THROW(core::parse_scenario(unknown, base), core::Error);
+}
+
+// Contact convention (docs/protocol.md): a path at the planner's zero clearance — every robot point in
+// a free voxel, the robot's cube touching the foam's face — deforms nothing once rigid shapes are inset
+// by the collision margin; without the inset the margin presses the foam in.
+TEST(Replay, ZeroClearanceTouchesNothing) {
+  auto w = world_of("foam.yaml");
+  // the foam's −y face is at y = 0.11; the 40 mm cube at y = 0.09 touches it, sliding along x
+  const auto t = line(*w, {{0.02, 0.09, 0.06}, {0.10, 0.09, 0.06}});
+  for (const auto& wp : t.waypoints) ASSERT_EQ(w->cost.evaluate_reference(wp.pose.isometry()), 0.0);
+  const auto press = line(*w, {{0.06, 0.04, 0.06}, {0.06, 0.10, 0.06}});
+  ReplayConfig c = config_from_scenario(w->config);
+  const ReplayResult pressed = replay(*w, press, c);
+  const ReplayResult touch = replay(*w, t, c);
+  c.rigid_inset = false;
+  const ReplayResult touch_no_inset = replay(*w, t, c);
+  print("touch", touch);
+  print("touch, no inset", touch_no_inset);
+  ASSERT_EQ(touch.status, ReplayStatus::Ok) << touch.message;
+  ASSERT_EQ(touch_no_inset.status, ReplayStatus::Ok) << touch_no_inset.message;
+  EXPECT_LT(touch.totals.max_env_volume_lost_m3, 0.01 * pressed.totals.max_env_volume_lost_m3);
+  EXPECT_GT(touch_no_inset.totals.max_env_volume_lost_m3, 10.0 * touch.totals.max_env_volume_lost_m3);
+}
+
+// Tearing (docs/protocol.md): a rigid cube pushed through a thin foam wall held at its rim would stretch
+// the wall without bound; tets past tear_stretch leave the mesh and their volume counts as lost. With
+// tearing the replay ends ok and reports the torn volume, about the cube's cross-section times the wall
+// thickness; the elastic part stays a finite remainder.
+TEST(Replay, PushThroughTearsAPlug) {
+  auto w = world_of("thin_wall.yaml");
+  const auto t = line(*w, {{0.06, 0.02, 0.06}, {0.06, 0.14, 0.06}});
+  const ReplayResult r = replay(*w, t, config_from_scenario(w->config));
+  print("push through", r);
+  ASSERT_EQ(r.status, ReplayStatus::Ok) << r.message;
+  const double plug = 0.04 * 0.04 * 0.02;  // cube cross-section × wall thickness
+  EXPECT_GT(r.totals.torn_volume_m3, 0.5 * plug);
+  EXPECT_LT(r.totals.torn_volume_m3, 3.0 * plug);
+  EXPECT_GT(r.waypoints.back().env_torn_tets, 0u);
+  EXPECT_NEAR(r.waypoints.back().env_volume_torn_m3, r.totals.torn_volume_m3, 1e-12);
 }

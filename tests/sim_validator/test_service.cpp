@@ -126,7 +126,8 @@ class Service : public ::testing::Test {
     fs::create_symlink(outside, root_ / "sub" / "link.stl");
     const auto mesh_scenario = [&](const char* name, const std::string& mesh) {
       std::ofstream(root_ / name) << "grid: {size: [0.12, 0.16, 0.12], resolution: 0.01}\n"
-                                     "environment:\n  - {shape: mesh, mesh: " << mesh
+                                     "environment:\n  - {shape: mesh, mesh: "
+                                  << mesh
                                   << ", pose: {position: [0.06, 0.15, 0.06]}, material: rigid}\n"
                                      "robot: {shape: box, size: [0.04, 0.04, 0.04], material: rigid}\n"
                                      "start: {position: [0.06, 0.04, 0.06]}\ngoal: {position: [0.06, 0.08, 0.06]}\n";
@@ -361,7 +362,10 @@ TEST_F(Service, EightConcurrentClients) {
     EXPECT_EQ(r.status, "ok");
     EXPECT_EQ(r.waypoints, std::uint64_t(3 + i)) << "client " << i << " got another client's reply";
     const auto j = nlohmann::json::parse(r.result_json);
-    EXPECT_NEAR(j["waypoints"].back()["sim_time"].get<double>(), 0.005 * (2 + i) / 0.1, 1.0 / 60.0 + 1e-9);
+    // the tow takes path / speed (whole frames); each waypoint may add a hold of up to hold_time
+    const double tow = 0.005 * (2 + i) / 0.1, t_last = j["waypoints"].back()["sim_time"].get<double>();
+    EXPECT_GE(t_last, tow - 1.0 / 60.0 - 1e-9);
+    EXPECT_LE(t_last, tow + 1.0 / 60.0 + double(2 + i) * j["settings"]["hold_time"].get<double>() + 1e-9);
   }
   EXPECT_GT(queued.load(), 0) << "with 2 workers some of the 8 requests must have waited";
 }

@@ -100,7 +100,7 @@ struct ValidationSection {
   std::string world = "fem";  ///< fem | classic
   double time_step = 1.0 / 240.0;
   int substeps = 4;
-  double speed = 0.05;  ///< m/s towing speed
+  double speed = 0.2;  ///< m/s towing speed (measures are taken at rest: docs/protocol.md)
   double young_modulus = 5.0e4;
   double poisson_ratio = 0.3;
   /// The validator's further settings (damping, solver_iterations, settle_time, … — docs/protocol.md)

@@ -33,7 +33,7 @@ struct ReplayConfig {
   WorldKind world = WorldKind::Fem;
   double time_step = 1.0 / 240.0;  ///< seconds per Bullet step
   int substeps = 4;                ///< Bullet steps per frame (progress and garbage collection per frame)
-  double speed = 0.05;             ///< towing speed along the path, m/s
+  double speed = 0.2;              ///< towing speed along the path, m/s (measures are taken at rest)
   double young_modulus = 5.0e4;    ///< Pa
   double poisson_ratio = 0.3;      ///< [0, 0.499]
 
@@ -41,7 +41,12 @@ struct ReplayConfig {
   /// kg/m³ of every soft body; 0 = automatic mass scaling, ρ = (λ + 2μ)·(time_step / voxel)², the
   /// lightest density at which explicit FEM steps stay stable (towing is quasi-static).
   double density = 0.0;
-  double damping = 0.01;       ///< Neo-Hookean (Rayleigh) damping coefficient
+  double damping = 0.01;       ///< Neo-Hookean (Rayleigh, stiffness-proportional) damping coefficient
+  /// Mass-proportional damping as a fraction of critical for the lowest elastic mode (dynamic
+  /// relaxation): free node velocities decay as exp(−2ζω₀·t), ω₀ = π·c / L with c the P-wave speed
+  /// and L the largest soft body's largest extent. Removes the ringing that mass scaling adds to a
+  /// quasi-static tow; 0 = off.
+  double damping_ratio = 1.0;
   int solver_iterations = 15;  ///< cap of Bullet's Krylov (CG/CR) iterations per FEM step
   double friction = 0.5;       ///< soft-body dynamic friction [0, 1]
   double margin = 0.25;        ///< soft collision margin, in voxels (toolchain: voxel scale)
@@ -58,7 +63,7 @@ struct ReplayConfig {
   /// Simulate only the soft voxels within this many voxels of the robot's swept volume (the rest of
   /// each soft body is dropped and the cut is pinned); 0 = whole bodies. docs/benchmarks.md measures
   /// the loss against whole-body replays.
-  double active_margin = 4.0;
+  double active_margin = 0.0;
   double gravity = 0.0;   ///< m/s² along −z (the planner has no gravity; 0 by default)
   bool implicit = false;  ///< implicit (backward Euler) elasticity in the FEM world
   /// At every waypoint the robot is held until every node is slower than settle_speed, for at most
@@ -77,7 +82,7 @@ struct ReplayConfig {
 struct SettingInfo {
   std::string name;
   std::string type;           ///< "number" | "integer" | "bool" | "choice"
-  std::string range;          ///< e.g. "[1e-06, 0.1]" or "fem|classic"
+  std::string range;          ///< e.g. "[1e-06, 0.1]" or "fem or classic"
   std::string unit;           ///< "s", "m/s", "voxels", "" …
   std::string default_value;  ///< as text
   std::string doc;
@@ -186,6 +191,7 @@ struct ReplayResult {
   double env_rest_volume_m3 = 0.0;         ///< rest volume of the whole soft bodies
   double env_active_rest_volume_m3 = 0.0;  ///< rest volume simulated
   double density = 0.0;                    ///< kg/m³ used (after automatic mass scaling)
+  double mass_damping = 0.0;               ///< 1/s: the 2ζω₀ used (damping_ratio)
   int bullet_version = 0;                  ///< BT_BULLET_VERSION, e.g. 324
 };
 

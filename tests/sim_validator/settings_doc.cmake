@@ -1,0 +1,18 @@
+# settings_doc.cmake — docs/protocol.md carries the table `pliant-validator settings --markdown`
+# prints (between <!-- settings-table --> markers); fail when they differ.
+execute_process(COMMAND ${VALIDATOR} settings --markdown OUTPUT_VARIABLE table RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "pliant-validator settings --markdown failed (${rc})")
+endif()
+file(READ ${DOC} doc)
+string(FIND "${doc}" "<!-- settings-table -->\n" a)
+string(FIND "${doc}" "<!-- /settings-table -->" b)
+if(a LESS 0 OR b LESS 0)
+  message(FATAL_ERROR "${DOC}: settings-table markers not found")
+endif()
+math(EXPR a "${a} + 24")
+math(EXPR len "${b} - ${a}")
+string(SUBSTRING "${doc}" ${a} ${len} in_doc)
+if(NOT in_doc STREQUAL table)
+  message(FATAL_ERROR "${DOC}: the settings table differs from `pliant-validator settings --markdown`; paste its output between the markers")
+endif()
