@@ -184,13 +184,7 @@ std::string calibration_to_yaml(const CalibrationFile& file) {
 }
 
 CalibrationFile calibration_from_yaml(const std::string& text, const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    throw Error(path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
-                ": malformed YAML: " + e.msg);
-  }
+  const YAML::Node root = detail::load_yaml(text, path);
   Field top{root, path, ""};
   if (!root.IsDefined() || root.IsNull()) top.fail("the file is empty");
   top.expect_map({"format", "version", "scenario", "unit", "method", "scale", "material_scales", "validator_settings",

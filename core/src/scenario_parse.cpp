@@ -116,13 +116,7 @@ ShapeSpec parse_shape(const Field& parent, const std::string& base_dir, const st
 }  // namespace
 
 ScenarioConfig parse_scenario(const std::string& text, const std::string& path, const std::string& variant) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    throw Error(path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
-                ": malformed YAML: " + e.msg);
-  }
+  const YAML::Node root = detail::load_yaml(text, path);
   const std::string base_dir = fs::path(path).parent_path().string();
   ScenarioConfig c;
   c.path = path;

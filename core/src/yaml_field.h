@@ -96,4 +96,14 @@ inline Field required(const Field& parent, const std::string& key) {
   return f;
 }
 
+/// Parse YAML text; a syntax error becomes one "FILE:LINE:COL: malformed YAML: …" Error.
+inline YAML::Node load_yaml(const std::string& text, const std::string& path) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw Error(path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
+                ": malformed YAML: " + e.msg);
+  }
+}
+
 }  // namespace pliant::core::detail
