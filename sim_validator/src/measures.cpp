@@ -74,13 +74,26 @@ double Scene::max_node_speed() const {
   double v = 0.0;
   for (const auto& s : bullet_.soft())
     for (int i = 0; i < s->body->m_nodes.size(); ++i)
-      if (s->body->m_nodes[i].m_im > 0) v = std::max(v, double(s->body->m_nodes[i].m_v.length()));
+      if (s->body->m_nodes[i].m_im > 0 && !s->body->m_nodes[i].m_battach)  // anchored nodes follow the core
+        v = std::max(v, double(s->body->m_nodes[i].m_v.length()));
+  return v;
+}
+
+double Scene::rest_volume() const {
+  double v = 0.0;
+  for (const auto& s : bullet_.soft()) v += s->total_rest_volume;
   return v;
 }
 
 double Scene::torn_volume() const {
   double v = 0.0;
   for (const auto& s : bullet_.soft()) v += s->torn_volume;
+  return v;
+}
+
+double Scene::volume_lost() const {
+  double v = 0.0;
+  for (const auto& sp : bullet_.soft()) v += volume_stats(*sp).lost;
   return v;
 }
 

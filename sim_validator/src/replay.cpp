@@ -82,8 +82,11 @@ ReplayResult replay(const core::World& world, const core::TrajectoryFile& traj, 
   record(0, 0);
 
   // Measures are taken at rest: at each waypoint the robot is held until every node is slower than
-  // settle_speed (at most hold_time), so they do not depend on the towing speed or the time step.
+  // settle_speed, or the volume lost changes by less than hold_tolerance from one frame to the next
+  // (contacts keep nodes jittering above settle_speed), at most hold_time; so the measures do not
+  // depend on the towing speed.
   const std::size_t hold_steps = std::size_t(std::ceil(cfg.hold_time / cfg.time_step - 1e-9));
+  const double volume_floor = 1e-6 * scene.rest_volume();  // changes below a millionth count as none
   ReplayProgress pr;
   pr.total_steps = sched.total + settle_steps + hold_steps * (traj.waypoints.size() - 1);
   pr.waypoints = traj.waypoints.size();
@@ -119,8 +122,14 @@ ReplayResult replay(const core::World& world, const core::TrajectoryFile& traj, 
     if (!advance(sched.at(tow + 1), "")) break;
     ++tow;
     while (!stopped && next_wp < traj.waypoints.size() && sched.end_step[next_wp - 1] == tow) {
-      for (std::size_t h = 0; h < hold_steps && scene.max_node_speed() >= cfg.settle_speed; ++h)
+      double last = scene.volume_lost();
+      for (std::size_t h = 0; h < hold_steps && scene.max_node_speed() >= cfg.settle_speed; ++h) {
         if (!advance(sched.at(tow), " while holding at a waypoint")) break;
+        if ((h + 1) % std::size_t(cfg.substeps) != 0 || cfg.hold_tolerance <= 0.0) continue;
+        const double now = scene.volume_lost();  // at rest enough: the measure stopped changing
+        if (std::abs(now - last) <= cfg.hold_tolerance * std::max(now, last) + volume_floor) break;
+        last = now;
+      }
       if (!stopped) record(next_wp++, step);
     }
   }

@@ -41,6 +41,10 @@ class Scene {
   void residual(ResidualMeasure& r) const;
   /// Rest volume torn so far (robot + env).
   double torn_volume() const;
+  /// Volume lost now, robot + env, elastic + torn (what the waypoint measure sums).
+  double volume_lost() const;
+  /// Rest volume of every simulated soft body.
+  double rest_volume() const;
 
  private:
   // scene_build.cpp
@@ -48,6 +52,7 @@ class Scene {
   void build_environment(const Schedule& schedule, ReplayResult& info);
   void build_robot(ReplayResult& info);
   // scene_step.cpp
+  void relax();
   void snap_anchors();
   bool check(std::string& why) const;
   // tearing.cpp

@@ -32,13 +32,25 @@ bool Scene::step(const Eigen::Isometry3d& pose, std::string& why) {
   robot_body_->setWorldTransform(bt(pose * robot_offset_));
   pose_ = pose;
   bullet_.step(cfg_.time_step);
-  if (velocity_decay_ < 1.0)
-    for (const auto& sp : bullet_.soft())
-      for (int i = 0; i < sp->body->m_nodes.size(); ++i)
-        if (sp->body->m_nodes[i].m_im > 0) sp->body->m_nodes[i].m_v *= btScalar(velocity_decay_);
+  if (velocity_decay_ < 1.0) relax();
   snap_anchors();
   if (cfg_.tearing && bullet_.fem()) tear();
   return check(why);
+}
+
+/// Dynamic relaxation: free node velocities decay by velocity_decay_ per step — for the environment
+/// relative to the world, for the robot relative to the rigid motion of its core (towing is not damped).
+void Scene::relax() {
+  const btVector3 lin = robot_body_->getLinearVelocity(), ang = robot_body_->getAngularVelocity();
+  const btVector3 origin = robot_body_->getWorldTransform().getOrigin();
+  const btScalar f = btScalar(velocity_decay_);
+  for (const auto& sp : bullet_.soft())
+    for (int i = 0; i < sp->body->m_nodes.size(); ++i) {
+      btSoftBody::Node& n = sp->body->m_nodes[i];
+      if (!(n.m_im > 0)) continue;
+      const btVector3 carried = sp->robot ? lin + ang.cross(n.m_x - origin) : btVector3(0, 0, 0);
+      n.m_v = carried + (n.m_v - carried) * f;
+    }
 }
 
 /// Anchored nodes follow the core exactly (removes drift of the velocity-level anchor).

@@ -66,6 +66,8 @@ const std::vector<Field>& fields() {
       {"implicit", "", "implicit (backward Euler) elasticity", 0, 0, &C::implicit},
       {"hold_time", "s", "at each waypoint, hold the robot until nodes are slower than settle_speed, at most this long",
        0, 60, &C::hold_time},
+      {"hold_tolerance", "", "… or until the volume lost changes by less than this fraction per frame (0 = off)", 0, 1,
+       &C::hold_tolerance},
       {"settle_time", "s", "seconds simulated after the path with the robot held at the goal", 0, 600, &C::settle_time},
       {"settle_speed", "m/s", "settling ends once every node is slower", 0, 1e3, &C::settle_speed},
       {"divergence_speed", "m/s", "a node faster than this means the replay diverged", 1e-3, 1e6, &C::divergence_speed},

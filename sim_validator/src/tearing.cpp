@@ -9,7 +9,9 @@
 // scales every per-tet term (force, damping, differential) by Tetra::m_element_measure, so setting it
 // to 0 removes the tet from the elastic problem; its whole rest volume is counted as lost (torn). A node
 // with no intact tet left is debris: it is given mass 0, which takes it out of Bullet's contact
-// handling (contacts need a non-zero inverse mass) and freezes it.
+// handling (contacts need a non-zero inverse mass) and freezes it. Only environment bodies tear: a soft
+// robot squeezed through a rigid hole (wall_6dof) passes 2x stretch locally at the hole's edges and
+// recovers, and the paper's soft robot is elastic.
 #include <Eigen/Eigenvalues>
 #include <cmath>
 
@@ -20,6 +22,7 @@ namespace pliant::sim_validator::detail {
 void Scene::tear() {
   const double smax2 = cfg_.tear_stretch * cfg_.tear_stretch;
   for (const auto& sp : bullet_.soft()) {
+    if (sp->robot) continue;  // the robot is the user's device: its deformation stays elastic
     SoftBody& s = *sp;
     btSoftBody* b = s.body;
     for (std::size_t t = 0; t < s.mesh.tets.size(); ++t) {

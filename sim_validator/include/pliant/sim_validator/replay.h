@@ -41,7 +41,7 @@ struct ReplayConfig {
   /// kg/m³ of every soft body; 0 = automatic mass scaling, ρ = (λ + 2μ)·(time_step / voxel)², the
   /// lightest density at which explicit FEM steps stay stable (towing is quasi-static).
   double density = 0.0;
-  double damping = 0.01;       ///< Neo-Hookean (Rayleigh, stiffness-proportional) damping coefficient
+  double damping = 0.01;  ///< Neo-Hookean (Rayleigh, stiffness-proportional) damping coefficient
   /// Mass-proportional damping as a fraction of critical for the lowest elastic mode (dynamic
   /// relaxation): free node velocities decay as exp(−2ζω₀·t), ω₀ = π·c / L with c the P-wave speed
   /// and L the largest soft body's largest extent. Removes the ringing that mass scaling adds to a
@@ -54,8 +54,8 @@ struct ReplayConfig {
   /// nodes `margin` away from a rigid surface, so without the inset a path at the planner's zero
   /// clearance would press the soft surface in by `margin` (docs/protocol.md, "Contact convention").
   bool rigid_inset = true;
-  /// Tearing: a tet whose largest principal stretch exceeds tear_stretch leaves the mesh: it exerts no
-  /// more force and its whole rest volume counts as lost ("torn"). Nodes left with no intact tet stop
+  /// Tearing (environment bodies only): a tet whose largest principal stretch exceeds tear_stretch leaves the mesh: it
+  /// exerts no more force and its whole rest volume counts as lost ("torn"). Nodes left with no intact tet stop
   /// colliding. Compression, even past inversion, is not a failure: Bullet's Neo-Hookean force
   /// restores inverted tets (docs/protocol.md, "Tearing").
   bool tearing = true;
@@ -69,6 +69,8 @@ struct ReplayConfig {
   /// At every waypoint the robot is held until every node is slower than settle_speed, for at most
   /// this long, before the measures are taken (quasi-static measures); 0 = measure on the move.
   double hold_time = 0.25;
+  /// … or until the volume lost changes by less than this fraction from one frame to the next.
+  double hold_tolerance = 0.002;
   double settle_time = 0.5;          ///< seconds simulated after the path, robot held at the goal
   double settle_speed = 1.0e-3;      ///< settling ends early once every node is slower (m/s)
   double divergence_speed = 20.0;    ///< a node faster than this (m/s) ⇒ diverged
