@@ -11,7 +11,7 @@ PLIANT_DEBS=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev libspdlog-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev libtbb-dev
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler python3-grpcio python3-protobuf
-  ompl-demos python3
+  ompl-demos python3 python3-yaml
 )
 
 pliant_install_deps() {
