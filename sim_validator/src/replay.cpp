@@ -97,7 +97,9 @@ ReplayResult replay(const core::World& world, const core::TrajectoryFile& traj, 
     out.message = msg;
   };
   bool stopped = false;
-  const auto advance = [&](const Eigen::Isometry3d& pose, const char* phase) {
+  // One Bullet step with the robot at `pose`; at the end of a frame, garbage collection and progress
+  // (which may cancel). False when the replay stopped (diverged or cancelled).
+  const auto advance = [&](const Eigen::Isometry3d& pose, const char* phase, bool frame_end) {
     if (!scene.step(pose, why)) {
       out.diverged_step = (long long)step;
       finish(ReplayStatus::Diverged, "diverged at step " + std::to_string(step) + phase + ": " + why);
@@ -105,7 +107,7 @@ ReplayResult replay(const core::World& world, const core::TrajectoryFile& traj, 
       return false;
     }
     ++step;
-    if (step % std::size_t(cfg.substeps) == 0) {
+    if (frame_end) {
       scene.collect_garbage();
       pr.step = step;
       pr.sim_time = double(step) * cfg.time_step;
@@ -119,12 +121,12 @@ ReplayResult replay(const core::World& world, const core::TrajectoryFile& traj, 
     return true;
   };
   while (tow < sched.total && !stopped) {
-    if (!advance(sched.at(tow + 1), "")) break;
+    if (!advance(sched.at(tow + 1), "", (step + 1) % std::size_t(cfg.substeps) == 0)) break;
     ++tow;
     while (!stopped && next_wp < traj.waypoints.size() && sched.end_step[next_wp - 1] == tow) {
       double last = scene.volume_lost();
       for (std::size_t h = 0; h < hold_steps && scene.max_node_speed() >= cfg.settle_speed; ++h) {
-        if (!advance(sched.at(tow), " while holding at a waypoint")) break;
+        if (!advance(sched.at(tow), " while holding at a waypoint", (step + 1) % std::size_t(cfg.substeps) == 0)) break;
         if ((h + 1) % std::size_t(cfg.substeps) != 0 || cfg.hold_tolerance <= 0.0) continue;
         const double now = scene.volume_lost();  // at rest enough: the measure stopped changing
         if (std::abs(now - last) <= cfg.hold_tolerance * std::max(now, last) + volume_floor) break;
@@ -141,28 +143,12 @@ ReplayResult replay(const core::World& world, const core::TrajectoryFile& traj, 
     std::size_t s = 0;
     pr.phase = "settle";
     for (; s < settle_steps; ++s) {
-      if (!scene.step(goal, why)) {
-        out.diverged_step = (long long)step;
-        finish(ReplayStatus::Diverged, "diverged at step " + std::to_string(step) + " while settling: " + why);
-        stopped = true;
+      const bool frame_end = (s + 1) % std::size_t(cfg.substeps) == 0;
+      if (!advance(goal, " while settling", frame_end)) break;
+      if (frame_end && scene.max_node_speed() < cfg.settle_speed) {
+        ++s;
+        out.residual.settled = true;
         break;
-      }
-      ++step;
-      if ((s + 1) % std::size_t(cfg.substeps) == 0) {
-        scene.collect_garbage();
-        pr.step = step;
-        pr.sim_time = double(step) * cfg.time_step;
-        pr.waypoint = next_wp;
-        if (progress && !progress(pr)) {
-          finish(ReplayStatus::Cancelled, "cancelled at step " + std::to_string(step) + " while settling");
-          stopped = true;
-          break;
-        }
-        if (scene.max_node_speed() < cfg.settle_speed) {
-          ++s;
-          out.residual.settled = true;
-          break;
-        }
       }
     }
     if (!stopped) {
